@@ -1,0 +1,68 @@
+#pragma once
+// The subcommands of `condor` (SPEC §2). main.cpp parses the command line into these option
+// structs; each command_*.cpp calls the libraries and prints. No model logic lives here.
+// Each run_* returns the process exit code; InvalidInput escaping it becomes exit code 2.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace condor::cli {
+
+struct RunOptions {
+  std::string design;
+  std::string out;  ///< empty: ./condor-out/<design-name>
+  std::optional<double> delta;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> preset;
+  int threads = 0;     ///< 0: all cores
+  std::string resume;  ///< cells.vtu or checkpoint to continue from
+  std::string mesh_format = "stl";
+  bool progress = false;
+};
+int run_run(const RunOptions& options);
+
+struct RankOptions {
+  std::vector<std::string> designs;
+  std::vector<double> deltas;  ///< empty: 0.2, 0.4, 0.6, 0.8
+  std::string out = "condor-rank";
+  int threads = 0;
+  int seeds = 1;
+  std::optional<std::string> preset;
+  bool progress = false;
+};
+int run_rank(const RankOptions& options);
+
+struct CalibrateOptions {
+  std::string data;
+  std::string well;  ///< empty: the 96-well sample design
+  std::string out = "condor-calibration";
+  int threads = 0;
+  bool progress = false;
+};
+int run_calibrate(const CalibrateOptions& options);
+
+struct VoxelizeOptions {
+  std::string design;
+  std::string out;  ///< empty: ./condor-out/<design-name>
+};
+int run_voxelize(const VoxelizeOptions& options);
+
+struct CheckOptions {
+  std::string mesh;
+  std::string units = "mm";
+  bool repair = false;
+  std::string repaired_out;  ///< where --repair writes the repaired mesh
+};
+int run_check(const CheckOptions& options);
+
+struct DeltaOptions {
+  std::optional<double> density;  ///< cells/ml -> delta
+  std::optional<double> delta;    ///< delta -> cells/ml
+  std::string cell_type = "C6";
+  std::optional<double> rho0_prime;
+};
+int run_delta(const DeltaOptions& options);
+
+}  // namespace condor::cli

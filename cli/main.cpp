@@ -1,0 +1,142 @@
+// condor: parse the command line into an options struct and call the libraries (pbrt-v4
+// cmd/pbrt.cpp). Exit codes (SPEC §2): 0 success, 2 bad input or usage, 1 internal error.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/version.h"
+#include "core/error.h"
+
+namespace {
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace condor::cli;
+  CLI::App app{
+      "condor: predict the shape, cell alignment and tension of cell-laden gels cast into a mold "
+      "(CONDOR model), and rank mold and tether designs.",
+      "condor"};
+  app.set_version_flag("--version", std::string("condor ") + condor::kVersion);
+  app.require_subcommand(0, 1);
+
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand("run",
+                                     "Predict the tissue for one design: shape, orientations, "
+                                     "tension, scores; writes summary.json, cells.vtu, "
+                                     "tissue.stl, orientation.png, tension.png");
+  run_cmd->add_option("design", run.design, "Design file (TOML)")->required();
+  run_cmd->add_option("--out", run.out, "Output folder (default ./condor-out/<design-name>)");
+  run_cmd->add_option("--delta", run.delta,
+                      "Contraction parameter Delta in (0, 1), overrides the design");
+  run_cmd->add_option("--seed", run.seed, "Random seed, overrides the design");
+  run_cmd->add_option("--preset", run.preset, "Annealing preset: fast, paper, thorough");
+  run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)");
+  run_cmd->add_option("--resume", run.resume, "Continue from a cells.vtu or checkpoint file");
+  run_cmd->add_option("--mesh-format", run.mesh_format, "Tissue mesh format: stl, obj, ply")
+      ->check(CLI::IsMember({"stl", "obj", "ply"}));
+  run_cmd->add_flag("--progress", run.progress,
+                    "Show progress on stderr even when it is not a terminal");
+
+  RankOptions rank;
+  auto* rank_cmd = app.add_subcommand("rank",
+                                      "Rank candidate designs over a range of Delta and seeds; "
+                                      "writes ranking.csv, ranking.json, ranking.md");
+  rank_cmd->add_option("designs", rank.designs, "Design files (TOML)")->required();
+  rank_cmd
+      ->add_option("--delta", rank.deltas, "Comma-separated Delta values (default 0.2,0.4,0.6,0.8)")
+      ->delimiter(',');
+  rank_cmd->add_option("--out", rank.out, "Output folder (default ./condor-rank)");
+  rank_cmd->add_option("--threads", rank.threads, "Worker threads (default: all cores)");
+  rank_cmd->add_option("--seeds", rank.seeds, "Seeds per design and Delta (default 1)");
+  rank_cmd->add_option("--preset", rank.preset, "Annealing preset for every run");
+  rank_cmd->add_flag("--progress", rank.progress,
+                     "Show progress on stderr even when it is not a terminal");
+
+  CalibrateOptions cal;
+  auto* cal_cmd = app.add_subcommand("calibrate",
+                                     "Fit rho0' to contraction-assay data (CSV: density, "
+                                     "mean contraction, sd, area|radius)");
+  cal_cmd->add_option("data", cal.data, "Assay data (CSV)")->required();
+  cal_cmd->add_option("--well", cal.well,
+                      "Free-floating well design (default: the 96-well sample)");
+  cal_cmd->add_option("--out", cal.out, "Output folder (default ./condor-calibration)");
+  cal_cmd->add_option("--threads", cal.threads, "Worker threads (default: all cores)");
+  cal_cmd->add_flag("--progress", cal.progress,
+                    "Show progress on stderr even when it is not a terminal");
+
+  VoxelizeOptions vox;
+  auto* vox_cmd = app.add_subcommand("voxelize",
+                                     "Voxelize a design's meshes into working-area, tether "
+                                     "and penalty masks (.vdb) and print their volumes");
+  vox_cmd->add_option("design", vox.design, "Design file (TOML)")->required();
+  vox_cmd->add_option("--out", vox.out, "Output folder (default ./condor-out/<design-name>)");
+
+  CheckOptions check;
+  auto* check_cmd = app.add_subcommand("check",
+                                       "Check a mesh (STL, OBJ, ...): closed, manifold, oriented, "
+                                       "no self-intersections, non-zero volume");
+  check_cmd->add_option("mesh", check.mesh, "Mesh file")->required();
+  check_cmd->add_option("--units", check.units, "Units of the mesh coordinates (default mm)");
+  check_cmd->add_flag("--repair", check.repair,
+                      "Repair: remove degenerate faces, stitch borders, orient outward");
+  check_cmd->add_option("--repaired-out", check.repaired_out,
+                        "Where --repair writes the repaired mesh");
+
+  DeltaOptions delta;
+  auto* delta_cmd = app.add_subcommand("delta",
+                                       "Convert seeding density (cells/ml) to Delta and back: "
+                                       "Delta = 1 - (1/2)^(rho/rho0')");
+  auto* density_opt =
+      delta_cmd->add_option("--density", delta.density, "Seeding density, cells/ml");
+  auto* delta_opt = delta_cmd->add_option("--delta", delta.delta, "Delta, to convert to a density");
+  density_opt->excludes(delta_opt);
+  delta_cmd->add_option("--cell-type", delta.cell_type,
+                        "Built-in cell type: C6, astrocyte (default C6)");
+  delta_cmd->add_option("--rho0-prime", delta.rho0_prime,
+                        "Custom rho0', cells/ml (overrides --cell-type)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "condor: " << one_line(e.what()) << " (see condor --help)\n";
+    return 2;
+  }
+
+  try {
+    if (*run_cmd) return run_run(run);
+    if (*rank_cmd) return run_rank(rank);
+    if (*cal_cmd) return run_calibrate(cal);
+    if (*vox_cmd) return run_voxelize(vox);
+    if (*check_cmd) return run_check(check);
+    if (*delta_cmd) return run_delta(delta);
+    std::cout << app.help();
+    return 0;
+  } catch (const condor::InvalidInput& e) {
+    std::cerr << "condor: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const condor::Cancelled& e) {
+    std::cerr << "condor: " << one_line(e.what()) << "\n";
+    return 130;
+  } catch (const std::exception& e) {
+    std::cerr << "condor: internal error: " << one_line(e.what()) << "\n";
+    return 1;
+  }
+}

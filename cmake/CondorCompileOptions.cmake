@@ -1,0 +1,24 @@
+# Flags every condor target links, as INTERFACE targets (pbrt-v4's pbrt_warnings / pbrt_opt).
+
+add_library(condor_warnings INTERFACE)
+add_library(condor::warnings ALIAS condor_warnings)
+target_compile_options(condor_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(CONDOR_WERROR)
+  target_compile_options(condor_warnings INTERFACE -Werror)
+endif()
+
+add_library(condor_opt INTERFACE)
+add_library(condor::opt ALIAS condor_opt)
+# Release: -O3, portable x86-64 unless CONDOR_NATIVE. No -ffast-math: the energy must be exact
+# to 1e-12 relative and bit-reproducible across thread counts.
+target_compile_options(condor_opt INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
+if(CONDOR_NATIVE)
+  target_compile_options(condor_opt INTERFACE -march=native)
+endif()
+if(CONDOR_SANITIZE)
+  target_compile_options(condor_opt INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                              -fno-sanitize-recover=undefined)
+  target_link_options(condor_opt INTERFACE -fsanitize=address,undefined)
+endif()

@@ -1,0 +1,117 @@
+#include "core/energy.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <vector>
+
+#include "core/spring_energy.h"
+
+namespace condor {
+namespace {
+
+constexpr std::size_t kChunk = 8192;
+
+Vec3 row(const Points& p, Index i) {
+  return p.row(i).transpose();
+}
+
+double spring_energy_of(const Lattice& L, const State& st, std::size_t s) {
+  const Index i = L.spring_i[s], j = L.spring_j[s];
+  const SpringKind k = L.kind[s];
+  return spring_energy(L.stiffness(k), L.rest_length(k), L.delta[s], row(st.positions, i),
+                       row(st.positions, j), row(st.orientations, i), row(st.orientations, j));
+}
+
+}  // namespace
+
+EnergyParts energy_parts(const Model& model, const State& state) {
+  const Lattice& L = model.lattice;
+  const std::size_t ns = L.springs(), nc = L.cells();
+  const std::size_t spring_chunks = (ns + kChunk - 1) / kChunk;
+  const std::size_t cell_chunks = (nc + kChunk - 1) / kChunk;
+  std::vector<double> partial(spring_chunks, 0.0);
+  std::vector<std::size_t> outside(cell_chunks, 0);
+  tbb::parallel_for(std::size_t{0}, spring_chunks + cell_chunks, [&](std::size_t c) {
+    if (c < spring_chunks) {
+      double e = 0.0;
+      for (std::size_t s = c * kChunk, end = std::min(ns, s + kChunk); s < end; ++s) {
+        e += spring_energy_of(L, state, s);
+      }
+      partial[c] = e;
+    } else {
+      const std::size_t cc = c - spring_chunks;
+      std::size_t n = 0;
+      for (std::size_t i = cc * kChunk, end = std::min(nc, i + kChunk); i < end; ++i) {
+        n += model.working_area.inside(row(state.positions, Index(i))) ? 0 : 1;
+      }
+      outside[cc] = n;
+    }
+  });
+  EnergyParts parts;
+  for (double e : partial) parts.elastic += e;
+  for (std::size_t n : outside) parts.cells_outside += n;
+  parts.penalty = model.penalty * double(parts.cells_outside);
+  return parts;
+}
+
+double total_energy(const Model& model, const State& state) {
+  return energy_parts(model, state).total();
+}
+
+double cell_energy_at(const Model& model, const State& state, Index cell, const Vec3& x,
+                      const Vec3& s) {
+  const Lattice& L = model.lattice;
+  const std::size_t base = std::size_t(cell) * kMaxNeighbours;
+  double e = model.working_area.inside(x) ? 0.0 : model.penalty;
+  for (int n = 0; n < L.neighbour_count[std::size_t(cell)]; ++n) {
+    const Index j = L.neighbour[base + std::size_t(n)];
+    const auto sp = std::size_t(L.neighbour_spring[base + std::size_t(n)]);
+    const SpringKind k = L.kind[sp];
+    // The energy is symmetric in i and j, so the cell may stand at either end.
+    e += spring_energy(L.stiffness(k), L.rest_length(k), L.delta[sp], x, row(state.positions, j), s,
+                       row(state.orientations, j));
+  }
+  return e;
+}
+
+double cell_energy(const Model& model, const State& state, Index cell) {
+  return cell_energy_at(model, state, cell, row(state.positions, cell),
+                        row(state.orientations, cell));
+}
+
+double move_energy_change(const Model& model, const State& state, Index cell, const Vec3& x,
+                          const Vec3& s) {
+  return cell_energy_at(model, state, cell, x, s) - cell_energy(model, state, cell);
+}
+
+void energy_gradient(const Model& model, const State& state, Points& grad_positions,
+                     Points& grad_orientations) {
+  const Lattice& L = model.lattice;
+  const auto n = static_cast<Index>(L.cells());
+  grad_positions.resize(n, 3);
+  grad_orientations.resize(n, 3);
+  // Gather per cell over its neighbour table: each thread writes only its own rows, so the
+  // result does not depend on scheduling.
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 1024), [&](const tbb::blocked_range<Index>& r) {
+    for (Index c = r.begin(); c != r.end(); ++c) {
+      const std::size_t base = std::size_t(c) * kMaxNeighbours;
+      const Vec3 xi = row(state.positions, c), si = row(state.orientations, c);
+      Vec3 gx = Vec3::Zero(), gs = Vec3::Zero();
+      for (int k = 0; k < L.neighbour_count[std::size_t(c)]; ++k) {
+        const Index j = L.neighbour[base + std::size_t(k)];
+        const auto sp = std::size_t(L.neighbour_spring[base + std::size_t(k)]);
+        const SpringKind kind = L.kind[sp];
+        Vec3 gxj = Vec3::Zero(), gsj = Vec3::Zero();
+        add_spring_gradient(L.stiffness(kind), L.rest_length(kind), L.delta[sp], xi,
+                            row(state.positions, j), si, row(state.orientations, j), gx, gxj, gs,
+                            gsj);
+      }
+      gs -= gs.dot(si) * si;  // tangent to the sphere at s_i
+      grad_positions.row(c) = gx.transpose();
+      grad_orientations.row(c) = gs.transpose();
+    }
+  });
+}
+
+}  // namespace condor

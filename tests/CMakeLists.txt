@@ -1,0 +1,22 @@
+# One GoogleTest program per module, registered with CTest through gtest_discover_tests.
+function(condor_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+                                        condor::warnings condor::opt)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "CONDOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+if(CONDOR_BUILD_TESTS)
+  add_subdirectory(core)
+  add_subdirectory(geometry)
+  add_subdirectory(designs)
+  add_subdirectory(cli)
+endif()
+if(CONDOR_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(CONDOR_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,9 @@
+# Google Benchmark programs: built by default, never run by CI (they measure, they do not test).
+function(condor_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark benchmark::benchmark_main
+                                        condor::warnings condor::opt)
+endfunction()
+
+condor_add_benchmark(bench_energy energy_benchmark.cpp)
+target_link_libraries(bench_energy PRIVATE condor::core)

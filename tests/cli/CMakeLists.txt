@@ -1,0 +1,1 @@
+# GoogleTest suite of condor::cli (tests/cli/*_test.cpp).

@@ -1,0 +1,1 @@
+# GoogleTest suite of condor::designs (tests/designs/*_test.cpp).

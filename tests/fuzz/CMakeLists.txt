@@ -1,0 +1,1 @@
+# libFuzzer targets (CONDOR_FUZZ=ON, clang): mesh loading + checking, design-file parsing.

@@ -1,0 +1,1 @@
+# GoogleTest suite of condor::geometry (tests/geometry/*_test.cpp).
