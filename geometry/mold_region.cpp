@@ -1,0 +1,338 @@
+#include "geometry/mold_region.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Composite.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/LevelSetMeasure.h>
+#include <openvdb/tools/MeshToVolume.h>
+
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "geometry/atomic_file.h"
+#include "geometry/check_mesh.h"
+
+namespace condor {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+using Side = CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>;
+using Tree = Side::AABB_tree;
+using Grid = openvdb::FloatGrid;
+
+// Half-width of the narrow bands, voxels (OpenVDB's default). The exact test covers |phi| < kBand
+// voxels, well inside it.
+constexpr float kHalfWidth = 3.0f;
+constexpr double kExactBand = 1.5;  // voxels
+constexpr double kMaxVoxels = 4.0e8;
+constexpr double kMaxCellsPerAxis = double(1 << 20);
+
+// CGAL's exact side-of-mesh test and distance over the union of some closed bodies. The tree is
+// built and its distance accelerator primed up front, so that concurrent queries only read.
+class ExactSide {
+ public:
+  explicit ExactSide(const TriangleMesh& m) {
+    std::vector<SurfaceMesh::Vertex_index> vid;
+    for (Eigen::Index v = 0; v < m.vertices.rows(); ++v)
+      vid.push_back(mesh_.add_vertex(Point(m.vertices(v, 0), m.vertices(v, 1), m.vertices(v, 2))));
+    for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
+      const auto face =
+          mesh_.add_face(vid[std::size_t(m.faces(f, 0))], vid[std::size_t(m.faces(f, 1))],
+                         vid[std::size_t(m.faces(f, 2))]);
+      CONDOR_CHECK_MSG(face != SurfaceMesh::null_face(), "face " << f << " of a checked mesh");
+    }
+    tree_ = std::make_unique<Tree>(faces(mesh_).first, faces(mesh_).second, mesh_);
+    tree_->build();
+    tree_->accelerate_distance_queries();
+    side_ = std::make_unique<Side>(*tree_);
+  }
+  bool inside(const Vec3& p) const {
+    return (*side_)(Point(p.x(), p.y(), p.z())) != CGAL::ON_UNBOUNDED_SIDE;
+  }
+  double squared_distance(const Vec3& p) const {
+    return tree_->squared_distance(Point(p.x(), p.y(), p.z()));
+  }
+
+ private:
+  SurfaceMesh mesh_;
+  std::unique_ptr<Tree> tree_;
+  std::unique_ptr<Side> side_;
+};
+
+std::string body_label(const std::string& file, std::size_t body) {
+  return (file.empty() ? std::string("mesh") : file) + ", body " + std::to_string(body + 1);
+}
+
+std::string tether_label(const MoldSpec& s, std::size_t body) {
+  if (s.tether_labels.size() == s.tethers.size()) return s.tether_labels[body];
+  return body_label(s.tether_labels.size() == 1 ? s.tether_labels[0] : "tether", body);
+}
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+double surface_area(const TriangleMesh& m) {
+  double a = 0.0;
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
+    const Eigen::RowVector3d u = m.vertices.row(m.faces(f, 1)) - m.vertices.row(m.faces(f, 0));
+    const Eigen::RowVector3d w = m.vertices.row(m.faces(f, 2)) - m.vertices.row(m.faces(f, 0));
+    a += 0.5 * u.cross(w).norm();
+  }
+  return a;
+}
+
+double volume_of(const Grid& g) {
+  if (g.activeVoxelCount() == 0 && g.tree().activeTileCount() == 0) return 0.0;
+  return openvdb::tools::levelSetVolume(g);
+}
+
+}  // namespace
+
+struct MoldRegion::Impl {
+  double voxel = 25.0;
+  double capture = 0.0;
+  Vec3 offset = Vec3::Zero();  // world = local + offset; grids live in local coordinates
+  Aabb box;                    // cavity bounds, world µm
+  Aabb tether_box;             // tether bounds grown by the capture distance, world µm
+  Grid::Ptr cavity, tether, working, penalty;
+  std::unique_ptr<ExactSide> cavity_exact, tether_exact;
+  double working_volume = 0.0, tether_volume = 0.0;
+  mutable std::atomic<std::size_t> exact_queries{0};
+
+  // Signed distance from the level set, µm, trilinear; the grid's sign is trusted beyond
+  // kExactBand.
+  float phi(const Grid& g, const Vec3& p) const {
+    const Vec3 ijk = (p - offset) / voxel;
+    auto acc = g.getConstUnsafeAccessor();
+    return openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3R(ijk.x(), ijk.y(), ijk.z()));
+  }
+
+  bool in_cavity(const Vec3& p) const {
+    if (!box.contains(p)) return false;  // also false for NaN
+    const double d = double(phi(*cavity, p));
+    if (d < -kExactBand * voxel) return true;
+    if (d > kExactBand * voxel) return false;
+    exact_queries.fetch_add(1, std::memory_order_relaxed);
+    return cavity_exact->inside(p);
+  }
+
+  // Inside a tether body, grown by `grow` µm (0 or the capture distance).
+  bool in_tether_body(const Vec3& p, double grow) const {
+    if (!tether) return false;
+    if (!((p.array() >= tether_box.lo.array() - grow).all() &&
+          (p.array() <= tether_box.hi.array() + grow).all()))
+      return false;
+    const double d = double(phi(*tether, p)) - grow;
+    if (d < -kExactBand * voxel) return true;
+    if (d > kExactBand * voxel) return false;
+    exact_queries.fetch_add(1, std::memory_order_relaxed);
+    if (tether_exact->inside(p)) return true;
+    return grow > 0.0 && tether_exact->squared_distance(p) <= grow * grow;
+  }
+};
+
+MoldRegion::MoldRegion(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+MoldRegion::~MoldRegion() = default;
+
+Aabb MoldRegion::bounds() const {
+  return impl_->box;
+}
+
+bool MoldRegion::in_working_area(const Vec3& p) const {
+  return impl_->in_cavity(p) && !impl_->in_tether_body(p, 0.0);
+}
+
+bool MoldRegion::in_tether(const Vec3& p) const {
+  if (!(p.allFinite())) return false;
+  return impl_->in_tether_body(p, impl_->capture);
+}
+
+bool MoldRegion::in_penalty(const Vec3& p) const {
+  return !in_working_area(p);
+}
+
+double MoldRegion::working_area_volume() const {
+  return impl_->working_volume;
+}
+double MoldRegion::tether_volume() const {
+  return impl_->tether_volume;
+}
+double MoldRegion::penalty_volume() const {
+  const Vec3 e = impl_->box.extent();
+  return std::max(0.0, e.x() * e.y() * e.z() - impl_->working_volume);
+}
+double MoldRegion::voxel() const {
+  return impl_->voxel;
+}
+std::size_t MoldRegion::exact_queries() const {
+  return impl_->exact_queries.load(std::memory_order_relaxed);
+}
+
+void MoldRegion::write_vdb(const std::filesystem::path& dir) const {
+  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(impl_->voxel);
+  xf->postTranslate(openvdb::Vec3d(impl_->offset.x(), impl_->offset.y(), impl_->offset.z()));
+  auto write = [&](const Grid::Ptr& g, const char* name) {
+    Grid::Ptr out = g ? g->deepCopy() : openvdb::createLevelSet<Grid>(impl_->voxel, kHalfWidth);
+    out->setTransform(xf->copy());
+    out->setName(name);
+    out->insertMeta("length_unit", openvdb::StringMetadata("um"));
+    const std::filesystem::path final_path = dir / (std::string(name) + ".vdb");
+    const std::filesystem::path tmp = temporary_path_for(final_path);
+    try {
+      openvdb::io::File file(tmp.string());
+      file.write({out});
+      file.close();
+    } catch (const openvdb::Exception& e) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw InvalidInput(final_path.string() + ": cannot write the grid (" + e.what() + ")");
+    }
+    commit_temporary(tmp, final_path);
+  };
+  write(impl_->working, "working_area");
+  write(impl_->tether, "tether");
+  write(impl_->penalty, "penalty");
+}
+
+std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
+  const std::string cavity_name = spec.cavity_label.empty() ? "cavity" : spec.cavity_label;
+  if (spec.cavity.empty()) throw InvalidInput(cavity_name + ": no cavity body");
+  if (!(spec.voxel > 0.0) || !std::isfinite(spec.voxel))
+    throw InvalidInput("voxel = " + num(spec.voxel) + " µm: must be positive and finite");
+  if (!(spec.capture_distance >= 0.0) || !std::isfinite(spec.capture_distance))
+    throw InvalidInput("capture_distance = " + num(spec.capture_distance) +
+                       " µm: must be zero or positive and finite");
+  if (!(spec.l0 > 0.0) || !std::isfinite(spec.l0))
+    throw InvalidInput("l0 = " + num(spec.l0) + " µm: must be positive and finite");
+  for (std::size_t b = 0; b < spec.cavity.size(); ++b) {
+    if (spec.cavity[b].faces.rows() == 0)
+      throw InvalidInput(body_label(cavity_name, b) + ": no faces");
+    if (spec.check_meshes) require_sound_mesh(spec.cavity[b], body_label(cavity_name, b));
+  }
+  for (std::size_t b = 0; b < spec.tethers.size(); ++b) {
+    if (spec.tethers[b].faces.rows() == 0) throw InvalidInput(tether_label(spec, b) + ": no faces");
+    if (spec.check_meshes) require_sound_mesh(spec.tethers[b], tether_label(spec, b));
+  }
+
+  auto impl = std::make_unique<MoldRegion::Impl>();
+  impl->voxel = spec.voxel;
+  impl->capture = spec.capture_distance;
+  impl->box = mesh_bounds(std::span<const TriangleMesh>(spec.cavity));
+  const Vec3 extent = impl->box.extent();
+  for (int a = 0; a < 3; ++a) {
+    if (!(extent[a] >= spec.l0)) {
+      throw InvalidInput(cavity_name + ": the cavity is " + num(extent[a]) + " µm across along " +
+                         "xyz"[a] + ", less than one lattice spacing (l0 = " + num(spec.l0) +
+                         " µm): no cells fit");
+    }
+  }
+  // Grids live in a frame centred on the cavity: OpenVDB works in float, and CAD origins far
+  // from the part (coordinates of 1e9) must not cost precision. What must fit is the extent.
+  impl->offset = (impl->box.centre() / spec.voxel).array().round() * spec.voxel;
+  const double band_voxels = 2.0 * double(kHalfWidth) + spec.capture_distance / spec.voxel;
+  double area = 0.0;
+  for (const auto& m : spec.cavity) area += surface_area(m);
+  for (const auto& m : spec.tethers) area += surface_area(m);
+  const Aabb all =
+      mesh_bounds(std::span<const TriangleMesh>(spec.tethers.empty() ? spec.cavity : spec.tethers));
+  const double reach = std::max((impl->box.hi - impl->offset).cwiseAbs().maxCoeff(),
+                                (impl->box.lo - impl->offset).cwiseAbs().maxCoeff()) +
+                       std::max((all.hi - impl->offset).cwiseAbs().maxCoeff(),
+                                (all.lo - impl->offset).cwiseAbs().maxCoeff());
+  const double voxels = area / (spec.voxel * spec.voxel) * band_voxels;
+  if (!(reach / spec.voxel < kMaxCellsPerAxis) || !(voxels < kMaxVoxels)) {
+    throw InvalidInput(cavity_name + ": at voxel = " + num(spec.voxel) + " µm the mold (" +
+                       num(extent.maxCoeff()) + " µm across, surface " + num(area) +
+                       " µm^2) needs about " + num(voxels) +
+                       " narrow-band voxels; more than fit in memory — check the mesh units");
+  }
+
+  openvdb::initialize();
+  const auto xf = openvdb::math::Transform::createLinearTransform(spec.voxel);
+  auto to_vdb = [&](const TriangleMesh& m, std::vector<openvdb::Vec3s>& pts,
+                    std::vector<openvdb::Vec3I>& tris) {
+    pts.clear();
+    tris.clear();
+    for (Eigen::Index v = 0; v < m.vertices.rows(); ++v) {
+      const Vec3 p = m.vertices.row(v).transpose() - impl->offset;
+      pts.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+    }
+    for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+      tris.emplace_back(openvdb::Index32(m.faces(f, 0)), openvdb::Index32(m.faces(f, 1)),
+                        openvdb::Index32(m.faces(f, 2)));
+  };
+  std::vector<openvdb::Vec3s> pts;
+  std::vector<openvdb::Vec3I> tris;
+  const TriangleMesh cavity_all = merge_meshes(spec.cavity);
+  to_vdb(cavity_all, pts, tris);
+  impl->cavity = openvdb::tools::meshToLevelSet<Grid>(*xf, pts, tris, kHalfWidth);
+  impl->cavity_exact = std::make_unique<ExactSide>(cavity_all);
+
+  if (!spec.tethers.empty()) {
+    const float ex_band = kHalfWidth + float(spec.capture_distance / spec.voxel);
+    for (std::size_t b = 0; b < spec.tethers.size(); ++b) {
+      to_vdb(spec.tethers[b], pts, tris);
+      openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
+      Grid::Ptr body = openvdb::tools::meshToVolume<Grid>(adapter, *xf, ex_band, kHalfWidth);
+      // A tether holds gel only where it reaches into the cavity.
+      Grid::Ptr overlap = openvdb::tools::csgIntersectionCopy(*impl->cavity, *body);
+      const double overlap_volume = volume_of(*overlap);
+      const double cell = spec.voxel * spec.voxel * spec.voxel;
+      if (!(overlap_volume > 0.5 * cell)) {
+        const Aabb tb = mesh_bounds(spec.tethers[b]);
+        const bool disjoint =
+            ((tb.lo.array() > impl->box.hi.array()) || (tb.hi.array() < impl->box.lo.array()))
+                .any();
+        throw InvalidInput(tether_label(spec, b) +
+                           (disjoint ? ": the tether lies outside the cavity"
+                                     : ": the tether does not reach into the cavity") +
+                           " (overlap " + num(overlap_volume) +
+                           " µm^3), so it cannot touch the gel");
+      }
+      if (!impl->tether)
+        impl->tether = body;
+      else
+        openvdb::tools::csgUnion(*impl->tether, *body);
+    }
+    const TriangleMesh tether_all = merge_meshes(spec.tethers);
+    impl->tether_exact = std::make_unique<ExactSide>(tether_all);
+    impl->tether_box = mesh_bounds(tether_all);
+    impl->working = openvdb::tools::csgDifferenceCopy(*impl->cavity, *impl->tether);
+    impl->tether_volume =
+        volume_of(*openvdb::tools::csgIntersectionCopy(*impl->cavity, *impl->tether));
+  } else {
+    impl->working = impl->cavity->deepCopy();
+  }
+  impl->working_volume = volume_of(*impl->working);
+  const double site = spec.l0 * spec.l0 * spec.l0 / std::sqrt(2.0);
+  if (!(impl->working_volume >= site)) {
+    throw InvalidInput(cavity_name + ": the working area is " + num(impl->working_volume) +
+                       " µm^3, less than one lattice site (l0^3/sqrt(2) = " + num(site) +
+                       " µm^3): no cells fit");
+  }
+  const Vec3 pad = Vec3::Constant(2.0 * spec.voxel);
+  const Vec3 lo = impl->box.lo - impl->offset - pad, hi = impl->box.hi - impl->offset + pad;
+  Grid::Ptr box = openvdb::tools::createLevelSetBox<Grid>(
+      openvdb::math::BBox<openvdb::Vec3s>(
+          openvdb::Vec3s(float(lo.x()), float(lo.y()), float(lo.z())),
+          openvdb::Vec3s(float(hi.x()), float(hi.y()), float(hi.z()))),
+      *xf, kHalfWidth);
+  impl->penalty = openvdb::tools::csgDifferenceCopy(*box, *impl->working);
+  return std::unique_ptr<MoldRegion>(new MoldRegion(std::move(impl)));
+}
+
+}  // namespace condor
