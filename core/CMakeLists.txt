@@ -1,10 +1,14 @@
 # condor::core: the CONDOR model and its solvers. Eigen and TBB only: no files, no mesh libraries.
 add_library(condor_core
   analytic_region.cpp
+  anneal_presets.cpp
+  anneal_schedule.cpp
+  checkpoint.cpp
   contraction.cpp
   deformation.cpp
   energy.cpp
   error.cpp
+  ground_state.cpp
   lattice.cpp
   model.cpp
   nematic_order.cpp
@@ -19,3 +23,6 @@ target_link_libraries(condor_core
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE condor::warnings condor::opt)
 target_compile_features(condor_core PUBLIC cxx_std_20)
+# The sweep kernel's sqrt never sees a negative argument; without errno the compiler may
+# vectorise it (results are unchanged: IEEE sqrt is exact-rounded either way).
+set_source_files_properties(sweep.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -7,3 +7,6 @@ endfunction()
 
 condor_add_benchmark(bench_energy energy_benchmark.cpp)
 target_link_libraries(bench_energy PRIVATE condor::core)
+
+condor_add_benchmark(bench_sweep sweep_benchmark.cpp)
+target_link_libraries(bench_sweep PRIVATE condor::core)

@@ -1,0 +1,134 @@
+#include "core/anneal_presets.h"
+
+#include <sstream>
+
+#include "core/error.h"
+
+namespace condor {
+namespace {
+
+AnnealPreset make_fast() {
+  AnnealPreset p;
+  p.name = "fast";
+  p.description =
+      "design screening: one short exponential anneal on all cores, then FIRE relaxation";
+  AnnealRun r;
+  r.schedule = {ScheduleKind::exponential, 150, 1e-3};
+  // Step proposals and a moderate start: Cauchy jumps at high eta let cells pass their
+  // neighbours, and a short anneal cannot untangle the lattice again.
+  r.proposal = Proposal::step;
+  r.range_mode = RangeMode::variable;
+  r.initial_acceptance = 0.5;
+  r.trials = {1, 3, 0};
+  r.stop_position_range = 0.0;  // end with the schedule; FIRE does the rest
+  r.stop_orientation_range = 0.0;
+  p.runs = {r};
+  p.relax = true;
+  p.relax_options.max_iterations = 4000;
+  p.relax_options.force_tolerance = 1e-5;
+  return p;
+}
+
+AnnealPreset make_paper() {
+  AnnealPreset p;
+  p.name = "paper";
+  p.description =
+      "the paper's method: four pure Monte Carlo anneals (exponential and fast schedules, two "
+      "speeds, Lorentzian and step proposals, variable and fixed ranges, single-cell and group "
+      "moves), lowest kept, no relaxation";
+  AnnealRun a;
+  a.schedule = {ScheduleKind::exponential, 1200, 1e-5};
+  a.proposal = Proposal::cauchy;
+  a.range_mode = RangeMode::variable;
+  a.group_moves_per_cell = 0.01;
+  AnnealRun b = a;
+  b.schedule = {ScheduleKind::fast, 1200, 1e-5};
+  b.proposal = Proposal::step;
+  b.range_mode = RangeMode::fixed;
+  b.stop_acceptance = 0.01;
+  AnnealRun c = a;
+  c.schedule.sweeps = 400;
+  AnnealRun d = b;
+  d.schedule.sweeps = 400;
+  d.proposal = Proposal::cauchy;
+  d.range_mode = RangeMode::variable;
+  p.runs = {a, b, c, d};
+  p.relax = false;
+  return p;
+}
+
+AnnealPreset make_thorough() {
+  AnnealPreset p;
+  p.name = "thorough";
+  p.description =
+      "reference quality: three slow exponential anneals with different seeds, each FIRE-relaxed "
+      "to a tight tolerance, lowest kept";
+  AnnealRun r;
+  r.schedule = {ScheduleKind::exponential, 1500, 1e-5};
+  r.proposal = Proposal::cauchy;
+  r.range_mode = RangeMode::variable;
+  r.trials = {1, 2, 1};
+  r.group_moves_per_cell = 0.01;
+  r.stop_position_range = 0.0;
+  r.stop_orientation_range = 0.0;
+  p.runs = {r, r, r};
+  p.relax = true;
+  p.relax_options.max_iterations = 20000;
+  p.relax_options.force_tolerance = 1e-7;
+  return p;
+}
+
+void require_fraction(double v, const std::string& label, const char* field) {
+  if (!(v > 0.0 && v < 1.0)) {
+    std::ostringstream os;
+    os << label << ": " << field << " = " << v << ": must be in (0, 1)";
+    throw InvalidInput(os.str());
+  }
+}
+
+}  // namespace
+
+const std::vector<AnnealPreset>& anneal_presets() {
+  static const std::vector<AnnealPreset> presets = [] {
+    std::vector<AnnealPreset> v = {make_fast(), make_paper(), make_thorough()};
+    for (const auto& p : v) validate_preset(p);
+    return v;
+  }();
+  return presets;
+}
+
+const AnnealPreset& anneal_preset(const std::string& name) {
+  std::string known;
+  for (const auto& p : anneal_presets()) {
+    if (p.name == name) return p;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  throw InvalidInput("preset = \"" + name + "\": unknown preset (known: " + known + ")");
+}
+
+void validate_preset(const AnnealPreset& p) {
+  if (p.runs.empty()) throw InvalidInput("preset " + p.name + ": has no anneal runs");
+  for (std::size_t i = 0; i < p.runs.size(); ++i) {
+    const AnnealRun& r = p.runs[i];
+    const std::string label = "preset " + p.name + ", run " + std::to_string(i + 1);
+    validate_schedule(r.schedule, label);
+    require_fraction(r.initial_acceptance, label, "initial_acceptance");
+    require_fraction(r.target_acceptance, label, "target_acceptance");
+    require_fraction(r.stop_acceptance, label, "stop_acceptance");
+    if (!(r.initial_position_range > 0.0) || !(r.initial_orientation_range > 0.0)) {
+      throw InvalidInput(label + ": initial ranges must be > 0");
+    }
+    if (!(r.stop_position_range >= 0.0) || !(r.stop_orientation_range >= 0.0)) {
+      throw InvalidInput(label + ": stop ranges must be >= 0");
+    }
+    if (r.trials[0] < 0 || r.trials[1] < 0 || r.trials[2] < 0 ||
+        r.trials[0] + r.trials[1] + r.trials[2] == 0) {
+      throw InvalidInput(label + ": needs at least one trial per cell visit");
+    }
+    if (!(r.group_moves_per_cell >= 0.0 && r.group_moves_per_cell <= 1.0)) {
+      throw InvalidInput(label + ": group_moves_per_cell must be in [0, 1]");
+    }
+  }
+}
+
+}  // namespace condor

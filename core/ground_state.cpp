@@ -1,0 +1,240 @@
+#include "core/ground_state.h"
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "core/anneal_presets.h"
+#include "core/checkpoint.h"
+#include "core/error.h"
+#include "core/relaxer.h"
+#include "core/rng.h"
+#include "core/sweep.h"
+
+namespace condor {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Cells sampled to choose eta_0: enough for a stable mean acceptance, cheap on any lattice.
+constexpr std::size_t kEtaSamples = 4096;
+
+std::uint64_t run_seed(std::uint64_t seed, std::uint32_t run) {
+  return mix64(seed ^ mix64(0x72756e2d73656564ULL + run));
+}
+
+void verify_checkpoint(const AnnealCheckpoint& c, const Model& model, const AnnealPreset& preset,
+                       const GroundStateOptions& options) {
+  if (c.cells != model.lattice.cells()) {
+    throw InvalidInput("checkpoint does not match: it holds " + std::to_string(c.cells) +
+                       " cells, the model has " + std::to_string(model.lattice.cells()) +
+                       " (different design or lattice)");
+  }
+  if (c.model_fingerprint != model_fingerprint(model)) {
+    throw InvalidInput(
+        "checkpoint does not match: it was made for a different model (lattice sites, springs, "
+        "Delta, stiffness, penalty or working area differ)");
+  }
+  if (c.preset != preset.name) {
+    throw InvalidInput("checkpoint does not match: it was made with preset \"" + c.preset +
+                       "\", not \"" + preset.name + "\"");
+  }
+  if (c.seed != options.seed) {
+    throw InvalidInput("checkpoint does not match: it was made with seed " +
+                       std::to_string(c.seed) + ", not " + std::to_string(options.seed));
+  }
+  if (c.run >= preset.runs.size()) {
+    throw InvalidInput("checkpoint is corrupt: run " + std::to_string(c.run + 1) + " of preset " +
+                       preset.name + ", which has " + std::to_string(preset.runs.size()));
+  }
+}
+
+struct Driver {
+  const Model& model;
+  const State& start;
+  const GroundStateOptions& options;
+  const AnnealPreset& preset;
+  Progress& progress;
+  CheckpointSink* sink;
+  AnnealPlan plan;
+  Clock::time_point t0 = Clock::now();
+  Clock::time_point last_save = Clock::now();
+  double seconds_before = 0.0;
+  std::uint64_t total_sweeps = 0;  // of the whole preset, for the progress fraction
+  std::uint64_t sweeps_before_run = 0;
+
+  double elapsed() const {
+    return seconds_before + std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  void save(AnnealCheckpoint& ck) {
+    if (sink == nullptr) return;
+    ck.seconds = elapsed();
+    sink->save(encode_checkpoint(ck));
+    last_save = Clock::now();
+  }
+
+  SweepParams params_for(const AnnealRun& r, const AnnealCheckpoint& ck) const {
+    SweepParams p;
+    p.eta = ck.eta0 > 0.0 ? schedule_eta(r.schedule, ck.eta0, std::int64_t(ck.sweep)) : 1.0;
+    p.position_range = ck.position_range;
+    p.orientation_range = ck.orientation_range;
+    p.proposal = r.proposal;
+    p.three_scales = r.three_scales;
+    p.trials = r.trials;
+    p.seed = run_seed(options.seed, ck.run);
+    p.sweep = ck.sweep;
+    return p;
+  }
+
+  void start_run(const AnnealRun& r, AnnealCheckpoint& ck) {
+    ck.state = start;
+    ck.stage = 0;
+    ck.sweep = 0;
+    ck.position_range = r.initial_position_range * model.lattice.l0;
+    ck.orientation_range = r.initial_orientation_range;
+    ck.eta0 = 0.0;
+    const SweepParams p = params_for(r, ck);
+    ck.eta0 = find_initial_eta(sample_energy_changes(plan, ck.state, p, kEtaSamples),
+                               r.initial_acceptance);
+  }
+
+  void anneal(const AnnealRun& r, AnnealCheckpoint& ck) {
+    const std::size_t groups =
+        static_cast<std::size_t>(r.group_moves_per_cell * double(model.lattice.cells()));
+    const double l0 = model.lattice.l0;
+    const std::uint64_t report_every =
+        std::max<std::uint64_t>(1, std::uint64_t(r.schedule.sweeps) / 50);
+    while (ck.stage == 0) {
+      const SweepParams p = params_for(r, ck);
+      SweepStats stats = sweep(plan, ck.state, p);
+      if (groups > 0) stats += group_sweep(plan, ck.state, p, groups);
+      ck.trial_moves += stats.total_trials();
+      ++ck.sweep;
+      if (r.range_mode == RangeMode::variable) {
+        // Scale the ranges with eta so the acceptance stays near the target (paper: "scaling of
+        // Delta theta with eta so that updates are accepted with roughly equal rate").
+        auto adapt = [&](double range, double acc, double hi) {
+          return std::clamp(range * std::exp(2.0 * (acc - r.target_acceptance)), 1e-12, hi);
+        };
+        ck.position_range = adapt(ck.position_range, stats.position_acceptance(), l0);
+        ck.orientation_range =
+            adapt(ck.orientation_range, stats.orientation_acceptance(), std::numbers::pi);
+      }
+      bool stop = ck.sweep >= std::uint64_t(r.schedule.sweeps);
+      if (r.range_mode == RangeMode::variable) {
+        stop = stop || (ck.position_range < r.stop_position_range * l0 &&
+                        ck.orientation_range < r.stop_orientation_range);
+      } else {
+        stop = stop || stats.acceptance() < r.stop_acceptance;
+      }
+      if (stop) ck.stage = 1;
+      if (ck.sweep % report_every == 0 || stop) {
+        ProgressReport rep;
+        rep.stage = "anneal";
+        const double done = double(sweeps_before_run + ck.sweep) / double(total_sweeps);
+        rep.fraction = std::min(1.0, done);
+        rep.eta = p.eta;
+        rep.acceptance = stats.acceptance();
+        rep.energy = total_energy(model, ck.state);
+        const double t = elapsed();
+        rep.seconds_left = done > 0.0 ? t * (1.0 - rep.fraction) / rep.fraction : -1.0;
+        progress.report(rep);
+      }
+      if (progress.cancelled()) {
+        save(ck);
+        throw Cancelled("ground-state search cancelled after sweep " + std::to_string(ck.sweep) +
+                        " of run " + std::to_string(ck.run + 1));
+      }
+      if (std::chrono::duration<double>(Clock::now() - last_save).count() >=
+          options.checkpoint_interval_seconds) {
+        save(ck);
+      }
+    }
+  }
+
+  void finish_run(AnnealCheckpoint& ck) {
+    if (preset.relax) {
+      const State annealed = ck.state;
+      try {
+        relax(model, ck.state, preset.relax_options, progress);
+      } catch (const Cancelled&) {
+        ck.state = annealed;  // a resume repeats the whole (deterministic) relaxation
+        save(ck);
+        throw;
+      }
+    }
+    const double e = total_energy(model, ck.state);
+    if (!ck.has_best || e < ck.best_energy) {
+      ck.best_energy = e;
+      ck.best = std::move(ck.state);
+      ck.has_best = true;
+    }
+    ck.state = State{};
+  }
+};
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const auto& p : anneal_presets()) names.push_back(p.name);
+  return names;
+}
+
+GroundStateResult find_ground_state(const Model& model, const State& start,
+                                    const GroundStateOptions& options, Progress& progress,
+                                    CheckpointSink* checkpoint, const std::string* resume_from) {
+  const AnnealPreset& preset = anneal_preset(options.preset);
+  if (options.threads < 0) {
+    throw InvalidInput("threads = " + std::to_string(options.threads) +
+                       ": must be >= 0 (0 = all cores)");
+  }
+  if (!(options.checkpoint_interval_seconds >= 0.0)) {
+    throw InvalidInput("checkpoint_interval_seconds = " +
+                       std::to_string(options.checkpoint_interval_seconds) + ": must be >= 0");
+  }
+  validate_state(model.lattice, start);
+
+  AnnealCheckpoint ck;
+  bool resumed = false;
+  if (resume_from != nullptr) {
+    ck = decode_checkpoint(*resume_from);
+    verify_checkpoint(ck, model, preset, options);
+    resumed = true;
+  } else {
+    ck.model_fingerprint = model_fingerprint(model);
+    ck.cells = model.lattice.cells();
+    ck.preset = preset.name;
+    ck.seed = options.seed;
+  }
+
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  GroundStateResult result;
+  arena.execute([&] {
+    Driver d{model, start, options, preset, progress, checkpoint, make_anneal_plan(model)};
+    d.seconds_before = resumed ? ck.seconds : 0.0;
+    for (const auto& r : preset.runs) d.total_sweeps += std::uint64_t(r.schedule.sweeps);
+    for (; ck.run < preset.runs.size(); ++ck.run) {
+      const AnnealRun& r = preset.runs[ck.run];
+      d.sweeps_before_run = 0;
+      for (std::uint32_t i = 0; i < ck.run; ++i)
+        d.sweeps_before_run += preset.runs[i].schedule.sweeps;
+      if (!resumed) d.start_run(r, ck);
+      resumed = false;
+      d.anneal(r, ck);
+      d.finish_run(ck);
+    }
+    result.seconds = d.elapsed();
+  });
+  result.energy = energy_parts(model, ck.best);
+  result.state = std::move(ck.best);
+  result.trial_moves = ck.trial_moves;
+  result.preset = preset.name;
+  return result;
+}
+
+}  // namespace condor

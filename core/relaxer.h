@@ -1,0 +1,39 @@
+#pragma once
+// Local relaxation of a CONDOR state on the analytic gradient (core/energy.h): FIRE, the "fast
+// inertial relaxation engine" (Bitzek et al., PRL 97, 170201 (2006)). The annealer ends with it:
+// annealing finds the basin (which way the cells point), FIRE finds the bottom of it far faster
+// than Metropolis moves at low eta can.
+//
+// Orientations are moved as u_i = l0 s_i (µm), so that position and orientation forces share the
+// unit kappa_NN µm and one time step; after each step s_i is renormalised and its velocity
+// projected back onto the tangent plane of the sphere.
+
+#include "core/model.h"
+#include "core/progress.h"
+
+namespace condor {
+
+struct RelaxOptions {
+  bool positions = true;          ///< move the positions of cells that are not fixed
+  bool orientations = true;       ///< move the orientations of all cells
+  int max_iterations = 10000;     ///< FIRE steps (> 0)
+  double force_tolerance = 1e-6;  ///< converged when every cell's force is below this × kappa_NN l0
+};
+
+struct RelaxResult {
+  int iterations = 0;      ///< FIRE steps taken
+  double energy = 0.0;     ///< total energy E at the end, kappa_NN µm^2
+  bool converged = false;  ///< the force tolerance was reached within max_iterations
+};
+
+/// Relax `state` in place towards the nearest local minimum of E. Fixed (tethered) cells keep
+/// their positions. A cell never steps out of the working area: a step that would take it from
+/// inside to outside is cancelled for that cell (the penalty P is piecewise constant, so the
+/// gradient cannot see it). Deterministic: the same result for any number of threads.
+/// Throws InvalidInput for max_iterations <= 0 or a force_tolerance that is not positive, or a
+/// state that does not fit the lattice; condor::Cancelled when progress.cancelled() (the state is
+/// then the last completed step).
+RelaxResult relax(const Model& model, State& state, const RelaxOptions& options = {},
+                  Progress& progress = null_progress());
+
+}  // namespace condor

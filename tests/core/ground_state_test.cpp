@@ -1,0 +1,230 @@
+#include "core/ground_state.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/analytic_region.h"
+#include "core/anneal_presets.h"
+#include "core/anneal_schedule.h"
+#include "core/checkpoint.h"
+#include "core/error.h"
+#include "core/sweep.h"
+
+#include "test_shapes.h"
+
+namespace condor {
+namespace {
+
+PillarBox small_pillars() {
+  PillarBox s;
+  s.length = 2000;
+  s.width = 1200;
+  s.height = 300;
+  s.pillar_radius = 150;
+  s.pillar_x = 700;
+  s.pillar_y = 350;
+  s.capture_distance = 60;
+  return s;
+}
+
+struct Recorder : CheckpointSink {
+  std::vector<std::string> saved;
+  void save(const std::string& bytes) override { saved.push_back(bytes); }
+};
+
+struct CancelAfter : Progress {
+  explicit CancelAfter(int n) : left(n) {}
+  mutable int left;
+  bool cancelled() const override { return --left < 0; }
+};
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "(no InvalidInput thrown)";
+}
+
+class GroundState : public ::testing::Test {
+ protected:
+  GroundState() : region(small_pillars()), model(make_model(region, testing::params(100.0, 0.6))) {}
+  PillarBoxRegion region;
+  Model model;
+};
+
+TEST(GroundStateFree, ZeroDeltaAnnealsBackToZeroEnergy) {
+  // At Delta = 0 the cast lattice is a ground state with E = 0 (every spring at rest length, for
+  // any orientation). The anneal heats it and FIRE brings it back: what is left is the energy of
+  // the force tolerance 1e-5 kappa l0 = 1e-3, i.e. ~F^2 / kappa ~ 1e-6 per cell; allow 1e-4 per
+  // cell against the ~1e2 per cell of a lattice strained by 1%.
+  const auto region = testing::small_box(100.0, 3, 3, 3);
+  const Model m = make_model(region, testing::params(100.0, 0.0));
+  GroundStateOptions opt;
+  const GroundStateResult r = find_ground_state(m, cast_state(m.lattice, 1), opt);
+  EXPECT_LT(r.energy.total(), 1e-4 * double(m.lattice.cells()));
+  EXPECT_EQ(r.energy.cells_outside, 0u);
+  EXPECT_GT(r.trial_moves, 100u * m.lattice.cells());
+  EXPECT_EQ(r.preset, "fast");
+}
+
+TEST_F(GroundState, BeatsASinglePlainAnneal) {
+  // A plain anneal: the paper's Metropolis sweeps alone, exponential schedule from the same
+  // initial eta, fixed ranges, as many sweeps as `fast`, no relaxation.
+  const State start = cast_state(model.lattice, 3);
+  const AnnealPlan plan = make_anneal_plan(model);
+  const AnnealRun& run = anneal_preset("fast").runs.front();
+  SweepParams p;
+  p.position_range = run.initial_position_range * model.lattice.l0;
+  p.orientation_range = run.initial_orientation_range;
+  p.seed = 99;
+  State plain = start;
+  const double eta0 = find_initial_eta(sample_energy_changes(plan, plain, p, 4096), 0.8);
+  for (int k = 0; k < run.schedule.sweeps; ++k) {
+    p.eta = schedule_eta(run.schedule, eta0, k);
+    p.sweep = std::uint64_t(k);
+    sweep(plan, plain, p);
+  }
+  const double e_plain = total_energy(model, plain);
+  GroundStateOptions opt;
+  opt.seed = 3;
+  const GroundStateResult fast = find_ground_state(model, start, opt);
+  EXPECT_LT(fast.energy.total(), e_plain);
+  EXPECT_LT(fast.energy.total(), total_energy(model, start));
+  // Tethered cells kept their cast positions.
+  for (std::size_t c = 0; c < model.lattice.cells(); ++c) {
+    if (model.lattice.fixed[c]) {
+      EXPECT_EQ(fast.state.positions.row(Eigen::Index(c)),
+                model.lattice.reference_positions.row(Eigen::Index(c)));
+    }
+  }
+}
+
+TEST_F(GroundState, BitIdenticalForOneAndTwoThreads) {
+  const State start = cast_state(model.lattice, 5);
+  GroundStateOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const GroundStateResult a = find_ground_state(model, start, one);
+  const GroundStateResult b = find_ground_state(model, start, two);
+  EXPECT_TRUE(a.state.positions == b.state.positions);
+  EXPECT_TRUE(a.state.orientations == b.state.orientations);
+  EXPECT_EQ(a.energy.total(), b.energy.total());
+  EXPECT_EQ(a.trial_moves, b.trial_moves);
+}
+
+TEST_F(GroundState, ResumeFromAnyCheckpointEndsBitIdentical) {
+  const State start = cast_state(model.lattice, 6);
+  GroundStateOptions opt;
+  opt.checkpoint_interval_seconds = 0.0;  // a checkpoint after every sweep
+  Recorder rec;
+  const GroundStateResult full = find_ground_state(model, start, opt, null_progress(), &rec);
+  ASSERT_GT(rec.saved.size(), 10u);
+  for (std::size_t i : {std::size_t(0), rec.saved.size() / 2, rec.saved.size() - 1}) {
+    const GroundStateResult resumed =
+        find_ground_state(model, start, opt, null_progress(), nullptr, &rec.saved[i]);
+    EXPECT_TRUE(resumed.state.positions == full.state.positions) << "checkpoint " << i;
+    EXPECT_TRUE(resumed.state.orientations == full.state.orientations) << "checkpoint " << i;
+    EXPECT_EQ(resumed.trial_moves, full.trial_moves);
+  }
+}
+
+TEST_F(GroundState, CancelSavesACheckpointThatResumesToTheSameEnd) {
+  const State start = cast_state(model.lattice, 6);
+  GroundStateOptions opt;
+  opt.checkpoint_interval_seconds = 1e9;  // only the save on cancellation
+  const GroundStateResult full = find_ground_state(model, start, opt);
+  for (int polls : {40, 200}) {  // during the anneal, and during the relaxation
+    Recorder rec;
+    CancelAfter cancel(polls);
+    EXPECT_THROW(find_ground_state(model, start, opt, cancel, &rec), Cancelled);
+    ASSERT_EQ(rec.saved.size(), 1u);
+    const GroundStateResult resumed =
+        find_ground_state(model, start, opt, null_progress(), nullptr, &rec.saved[0]);
+    EXPECT_TRUE(resumed.state.positions == full.state.positions) << polls;
+    EXPECT_TRUE(resumed.state.orientations == full.state.orientations) << polls;
+  }
+}
+
+TEST_F(GroundState, RefusesBadPresetsAndCheckpoints) {
+  const State start = cast_state(model.lattice, 6);
+  GroundStateOptions opt;
+  opt.preset = "quick";
+  EXPECT_NE(message_of([&] { find_ground_state(model, start, opt); }).find("unknown preset"),
+            std::string::npos);
+  opt.preset = "fast";
+  opt.threads = -1;
+  EXPECT_NE(message_of([&] { find_ground_state(model, start, opt); }).find("threads"),
+            std::string::npos);
+  opt.threads = 0;
+
+  CancelAfter cancel(5);
+  Recorder rec;
+  EXPECT_THROW(find_ground_state(model, start, opt, cancel, &rec), Cancelled);
+  ASSERT_EQ(rec.saved.size(), 1u);
+  std::string bytes = rec.saved[0];
+
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  EXPECT_NE(message_of([&] {
+              find_ground_state(model, start, opt, null_progress(), nullptr, &flipped);
+            }).find("corrupt"),
+            std::string::npos);
+  const std::string truncated = bytes.substr(0, bytes.size() / 3);
+  EXPECT_NE(message_of([&] {
+              find_ground_state(model, start, opt, null_progress(), nullptr, &truncated);
+            }).find("corrupt"),
+            std::string::npos);
+  std::string version = bytes;
+  version[8] = 7;
+  EXPECT_NE(message_of([&] {
+              find_ground_state(model, start, opt, null_progress(), nullptr, &version);
+            }).find("version 7"),
+            std::string::npos);
+
+  GroundStateOptions other_seed = opt;
+  other_seed.seed = 2;
+  EXPECT_NE(message_of([&] {
+              find_ground_state(model, start, other_seed, null_progress(), nullptr, &bytes);
+            }).find("seed"),
+            std::string::npos);
+  GroundStateOptions other_preset = opt;
+  other_preset.preset = "thorough";
+  EXPECT_NE(message_of([&] {
+              find_ground_state(model, start, other_preset, null_progress(), nullptr, &bytes);
+            }).find("preset \"fast\""),
+            std::string::npos);
+  const Model other = make_model(region, testing::params(100.0, 0.5));
+  EXPECT_NE(message_of([&] {
+              find_ground_state(other, start, opt, null_progress(), nullptr, &bytes);
+            }).find("different model"),
+            std::string::npos);
+  const auto box = testing::small_box(100.0, 2, 2, 2);
+  const Model small = make_model(box, testing::params(100.0, 0.6));
+  EXPECT_NE(message_of([&] {
+              find_ground_state(small, cast_state(small.lattice, 1), opt, null_progress(), nullptr,
+                                &bytes);
+            }).find("cells"),
+            std::string::npos);
+}
+
+TEST(Presets, AreKnownValidAndImpossibleSchedulesAreRefused) {
+  EXPECT_EQ(preset_names(), (std::vector<std::string>{"fast", "paper", "thorough"}));
+  for (const auto& name : preset_names()) EXPECT_NO_THROW(validate_preset(anneal_preset(name)));
+  AnnealPreset p = anneal_preset("fast");
+  p.runs[0].schedule.final_eta_ratio = 2.0;  // final eta above the initial one
+  EXPECT_NE(message_of([&] { validate_preset(p); }).find("final_eta_ratio = 2"), std::string::npos);
+  p = anneal_preset("fast");
+  p.runs[0].schedule.sweeps = 1;
+  EXPECT_NE(message_of([&] { validate_preset(p); }).find("sweeps = 1"), std::string::npos);
+  p = anneal_preset("fast");
+  p.runs[0].trials = {0, 0, 0};
+  EXPECT_THROW(validate_preset(p), InvalidInput);
+}
+
+}  // namespace
+}  // namespace condor

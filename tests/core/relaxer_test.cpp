@@ -1,0 +1,145 @@
+#include "core/relaxer.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+#include "core/analytic_region.h"
+#include "core/energy.h"
+#include "core/error.h"
+
+#include "test_shapes.h"
+
+namespace condor {
+namespace {
+
+// Least-squares affine map x' = A x + b from the cast to the relaxed positions.
+Eigen::Matrix3d affine_part(const Points& from, const Points& to) {
+  const Eigen::Index n = from.rows();
+  Eigen::MatrixXd X(n, 4);
+  X.leftCols(3) = from;
+  X.col(3).setOnes();
+  const Eigen::MatrixXd B = X.colPivHouseholderQr().solve(Eigen::MatrixXd(to));
+  return B.topRows(3).transpose();
+}
+
+TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {
+  // Issue 3: with every s = z and small Delta, l_u = l0 (1 - Delta/2 (2 - c_i^2 - c_j^2)) is met
+  // to first order by the affine strain diag(-Delta, -Delta, 0): a spring at angle theta to z
+  // then shortens by Delta sin^2(theta) l0, which is exactly l0 - l_u. The residual mismatch is
+  // O(Delta^2) l0, so the fitted strains must equal -Delta, -Delta, 0 to O(Delta^2); at
+  // Delta = 0.01 we allow 5% of Delta (5e-4), 5x the second-order term Delta^2 = 1e-4.
+  const double delta = 0.01;
+  const auto region = testing::small_box(100.0, 5, 5, 5);
+  const Model m = make_model(region, testing::params(100.0, delta));
+  State s = cast_state(m.lattice, 3);
+  s.orientations.col(0).setZero();
+  s.orientations.col(1).setZero();
+  s.orientations.col(2).setOnes();
+  const double e_cast = total_energy(m, s);
+  RelaxOptions opt;
+  opt.orientations = false;
+  opt.max_iterations = 20000;
+  opt.force_tolerance = 1e-8;
+  const RelaxResult r = relax(m, s, opt);
+  ASSERT_TRUE(r.converged) << r.iterations << " iterations";
+  const Eigen::Matrix3d A = affine_part(m.lattice.reference_positions, s.positions);
+  const double tol = 0.05 * delta;
+  EXPECT_NEAR(A(0, 0) - 1.0, -delta, tol);
+  EXPECT_NEAR(A(1, 1) - 1.0, -delta, tol);
+  EXPECT_NEAR(A(2, 2) - 1.0, 0.0, tol);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (i != j) {
+        EXPECT_NEAR(A(i, j), 0.0, tol) << i << "," << j;
+      }
+  // The first-order strain removes the O(Delta^2) energy of the cast state, leaving O(Delta^4).
+  EXPECT_LT(r.energy, 1e-2 * e_cast);
+  EXPECT_NEAR(r.energy, total_energy(m, s), 1e-12 * e_cast);
+  // Orientations were held.
+  EXPECT_EQ(s.orientations.col(2).minCoeff(), 1.0);
+}
+
+TEST(Relax, ConvergesToForceTolerance) {
+  const auto region = testing::small_box(100.0, 3, 3, 2);
+  const Model m = make_model(region, testing::params(100.0, 0.5));
+  State s = cast_state(m.lattice, 11);
+  RelaxOptions opt;
+  opt.force_tolerance = 1e-6;
+  opt.max_iterations = 50000;
+  const double e0 = total_energy(m, s);
+  const RelaxResult r = relax(m, s, opt);
+  ASSERT_TRUE(r.converged);
+  EXPECT_LT(r.energy, e0);
+  Points gx, gs;
+  energy_gradient(m, s, gx, gs);
+  for (Eigen::Index c = 0; c < gx.rows(); ++c) {
+    // The relaxer's force on u = l0 s is (dE/ds) / l0; both below tol * kappa_NN * l0.
+    EXPECT_LT(gx.row(c).norm(), 1e-6 * 100.0);
+    EXPECT_LT(gs.row(c).norm() / 100.0, 1e-6 * 100.0);
+    EXPECT_NEAR(s.orientations.row(c).norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(Relax, FixedCellsKeepTheirPositionsAndCellsStayInTheWorkingArea) {
+  // Pillar box: tethered cells may not move; the gel is compressed by 10% towards its centre at
+  // Delta = 0, so it pushes outwards into the walls while it re-expands.
+  PillarBox shape;
+  shape.length = 2000;
+  shape.width = 1200;
+  shape.height = 300;
+  shape.pillar_radius = 150;
+  shape.pillar_x = 700;
+  shape.pillar_y = 350;
+  shape.capture_distance = 60;
+  const PillarBoxRegion region(shape);
+  const Model m = make_model(region, testing::params(100.0, 0.0));
+  State s = cast_state(m.lattice, 2);
+  const Vec3 centre = region.bounds().centre();
+  for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+    if (m.lattice.fixed[std::size_t(c)]) continue;
+    s.positions.row(c) = (centre + 0.9 * (s.positions.row(c).transpose() - centre)).transpose();
+  }
+  RelaxOptions opt;
+  opt.max_iterations = 3000;
+  relax(m, s, opt);
+  std::size_t fixed = 0;
+  for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+    const Vec3 x = s.positions.row(c).transpose();
+    EXPECT_TRUE(m.working_area.inside(x)) << "cell " << c;
+    if (m.lattice.fixed[std::size_t(c)]) {
+      ++fixed;
+      EXPECT_EQ(x, Vec3(m.lattice.reference_positions.row(c).transpose()));
+    }
+  }
+  EXPECT_GT(fixed, 0u);
+}
+
+TEST(Relax, SameResultForOneAndTwoThreads) {
+  const auto region = testing::small_box(100.0, 4, 3, 3);
+  const Model m = make_model(region, testing::params(100.0, 0.6));
+  State a = cast_state(m.lattice, 5), b = a;
+  RelaxOptions opt;
+  opt.max_iterations = 500;
+  tbb::task_arena(1).execute([&] { relax(m, a, opt); });
+  tbb::task_arena(2).execute([&] { relax(m, b, opt); });
+  EXPECT_TRUE(a.positions == b.positions);
+  EXPECT_TRUE(a.orientations == b.orientations);
+}
+
+TEST(Relax, RefusesBadOptions) {
+  const auto region = testing::small_box(100.0, 2, 2, 2);
+  const Model m = make_model(region, testing::params(100.0, 0.2));
+  State s = cast_state(m.lattice, 1);
+  RelaxOptions opt;
+  opt.max_iterations = 0;
+  EXPECT_THROW(relax(m, s, opt), InvalidInput);
+  opt.max_iterations = 10;
+  opt.force_tolerance = std::nan("");
+  EXPECT_THROW(relax(m, s, opt), InvalidInput);
+}
+
+}  // namespace
+}  // namespace condor

@@ -1,0 +1,187 @@
+#include "core/sweep.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+#include "core/analytic_region.h"
+#include "core/energy.h"
+#include "core/rng.h"
+
+#include "test_shapes.h"
+
+namespace condor {
+namespace {
+
+// Pearson chi-squared of the final states of independent two-state chains against Boltzmann.
+// States A (E = 0) and B (E = dE); a proposal always flips the state. For each dE / eta, 20000
+// chains run 20 steps from A. The transition matrix [[1-p, p], [1, 0]], p = exp(-dE/eta), has
+// second eigenvalue -p, so after 20 steps the start is forgotten to p^20 < 1e-4 (p <= 0.61),
+// far below the sampling noise; the law is then P(B) = p / (1 + p).
+template <class Accept>
+double two_state_chi2(Accept accept) {
+  const double eta = 2.5;
+  const double ratios[] = {0.5, 1.0, 2.0, 3.0, 4.5, 6.0};
+  const int chains = 20000, steps = 20;
+  Rng rng(42, 7);
+  double chi2 = 0.0;
+  for (double ratio : ratios) {
+    const double dE = ratio * eta;
+    int in_b = 0;
+    for (int c = 0; c < chains; ++c) {
+      bool b = false;
+      for (int t = 0; t < steps; ++t) {
+        if (accept(b ? -dE : dE, eta, rng.uniform())) b = !b;
+      }
+      in_b += b ? 1 : 0;
+    }
+    const double w = std::exp(-ratio);
+    const double exp_b = chains * w / (1.0 + w), exp_a = chains - exp_b;
+    chi2 += (in_b - exp_b) * (in_b - exp_b) / exp_b +
+            ((chains - in_b) - exp_a) * ((chains - in_b) - exp_a) / exp_a;
+  }
+  return chi2;
+}
+
+TEST(Metropolis, AcceptanceMatchesTheBoltzmannRatioOnATwoStateProblem) {
+  // One degree of freedom per dE, six values: the 0.999 quantile of chi-squared(6) is 22.46, so
+  // a correct rule fails with probability 1e-3 (for this fixed seed: never).
+  EXPECT_LT(two_state_chi2(metropolis_accept), 22.46);
+  // The statistic has power: a rule that is off by a factor 2 in eta is rejected.
+  const auto wrong = [](double dE, double eta, double u) {
+    return metropolis_accept(dE, 2.0 * eta, u);
+  };
+  EXPECT_GT(two_state_chi2(wrong), 22.46);
+  EXPECT_FALSE(metropolis_accept(std::nan(""), 2.5, 0.0));
+  EXPECT_TRUE(metropolis_accept(-1.0, 2.5, 0.999999));
+}
+
+class SweepOnPillarBox : public ::testing::Test {
+ protected:
+  static PillarBox shape() {
+    PillarBox s;
+    s.length = 2000;
+    s.width = 1200;
+    s.height = 300;
+    s.pillar_radius = 150;
+    s.pillar_x = 700;
+    s.pillar_y = 350;
+    s.capture_distance = 60;
+    return s;
+  }
+  SweepOnPillarBox() : region(shape()), model(make_model(region, testing::params(100.0, 0.6))) {}
+  PillarBoxRegion region;
+  Model model;
+};
+
+TEST_F(SweepOnPillarBox, KernelEnergyChangeEqualsMoveEnergyChange) {
+  // The kernel's two paths (cached orientation-only, and full) against core/energy.h, for random
+  // moves of every kind including moves out of the working area (penalty). Relative 1e-12 of the
+  // cell's energy scale (plus the penalty when it changes): rounding differs only in the order of
+  // a few additions.
+  const AnnealPlan plan = make_anneal_plan(model);
+  State s = cast_state(model.lattice, 9);
+  Rng rng(3, 4);
+  for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+    s.positions.row(c) +=
+        20.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5).transpose();
+  }
+  int tested = 0;
+  for (Index c = 0; c < Index(model.lattice.cells()); c += 7) {
+    const Vec3 x = s.positions.row(c).transpose();
+    const Vec3 moved =
+        x + 80.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+    const Vec3 turned = uniform_on_sphere(rng);
+    for (const auto& [xn, sn] :
+         {std::pair{x, turned}, std::pair{moved, Vec3(s.orientations.row(c).transpose())},
+          std::pair{moved, turned}}) {
+      const double want = move_energy_change(model, s, c, xn, sn);
+      const double got = kernel_energy_change(plan, s, c, xn, sn);
+      const double scale = cell_energy(model, s, c) + cell_energy_at(model, s, c, xn, sn);
+      EXPECT_NEAR(got, want, 1e-12 * scale) << "cell " << c;
+      ++tested;
+    }
+  }
+  EXPECT_GT(tested, 100);
+}
+
+TEST_F(SweepOnPillarBox, ColdSweepNeverRaisesTheEnergyAndFixedCellsStay) {
+  // At eta -> 0 only moves with dE <= 0 are accepted, and cells of one colour do not interact,
+  // so the total energy (recomputed from scratch) cannot rise beyond rounding.
+  const AnnealPlan plan = make_anneal_plan(model);
+  State s = cast_state(model.lattice, 1);
+  SweepParams p;
+  p.eta = 1e-300;
+  p.position_range = 10.0;
+  double e = total_energy(model, s);
+  std::uint64_t accepted = 0;
+  for (int k = 0; k < 5; ++k) {
+    p.sweep = std::uint64_t(k);
+    const SweepStats st = sweep(plan, s, p);
+    accepted += st.total_accepted();
+    const double e_new = total_energy(model, s);
+    EXPECT_LE(e_new, e * (1.0 + 1e-12));
+    e = e_new;
+  }
+  EXPECT_GT(accepted, 0u);
+  for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+    EXPECT_NEAR(s.orientations.row(c).norm(), 1.0, 1e-12);
+    if (model.lattice.fixed[std::size_t(c)]) {
+      EXPECT_EQ(s.positions.row(c), model.lattice.reference_positions.row(c));
+    }
+  }
+}
+
+TEST_F(SweepOnPillarBox, TrialCountsFollowTheParameters) {
+  const AnnealPlan plan = make_anneal_plan(model);
+  State s = cast_state(model.lattice, 1);
+  SweepParams p;
+  p.eta = 100.0;
+  p.trials = {2, 3, 1};
+  const SweepStats st = sweep(plan, s, p);
+  const std::uint64_t n = model.lattice.cells(), movable = plan.movable_cells;
+  EXPECT_LT(movable, n);
+  EXPECT_EQ(st.trials[kMovePosition], 2 * movable);
+  EXPECT_EQ(st.trials[kMoveBoth], movable);
+  EXPECT_EQ(st.trials[kMoveOrientation], 3 * movable + 4 * (n - movable));
+  EXPECT_GT(st.acceptance(), 0.0);
+  EXPECT_LT(st.acceptance(), 1.0);
+}
+
+TEST_F(SweepOnPillarBox, BitIdenticalForOneAndTwoThreads) {
+  const AnnealPlan plan = make_anneal_plan(model);
+  State a = cast_state(model.lattice, 4), b = a;
+  SweepParams p;
+  p.eta = 50.0;
+  SweepStats sa, sb;
+  for (int k = 0; k < 3; ++k) {
+    p.sweep = std::uint64_t(k);
+    tbb::task_arena(1).execute([&] { sa += sweep(plan, a, p); });
+    tbb::task_arena(2).execute([&] { sb += sweep(plan, b, p); });
+  }
+  EXPECT_TRUE(a.positions == b.positions);
+  EXPECT_TRUE(a.orientations == b.orientations);
+  EXPECT_EQ(sa.accepted, sb.accepted);
+}
+
+TEST_F(SweepOnPillarBox, GroupMovesKeepTheEnergyBookkeeping) {
+  // A cold group sweep accepts only translations that lower E; the recomputed total confirms
+  // that the border-spring dE is right (a wrong dE would let the energy rise).
+  const AnnealPlan plan = make_anneal_plan(model);
+  State s = cast_state(model.lattice, 8);
+  SweepParams p;
+  p.eta = 1e-300;
+  p.position_range = 5.0;
+  const double e0 = total_energy(model, s);
+  const SweepStats st = group_sweep(plan, s, p, 2000);
+  EXPECT_GT(st.total_accepted(), 0u);
+  EXPECT_LE(total_energy(model, s), e0 * (1.0 + 1e-12));
+  // At high eta most translations are accepted, and the energy changes.
+  p.eta = 1e12;
+  const SweepStats hot = group_sweep(plan, s, p, 200);
+  EXPECT_GT(hot.acceptance(), 0.9);
+}
+
+}  // namespace
+}  // namespace condor
