@@ -24,6 +24,7 @@ option(CONDOR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(CondorCompileOptions)
 include(CondorDependencies)
+message(STATUS "condor: MPI scheduler for condor rank (CONDOR_MPI): ${CONDOR_MPI}")
 
 add_subdirectory(core)
 add_subdirectory(geometry)

@@ -50,3 +50,14 @@ endif()
 if(CONDOR_BUILD_BENCHMARKS)
   condor_require(benchmark 1.6 libbenchmark-dev CONFIG)
 endif()
+
+# MPI (issue 9: `mpirun -np N condor rank ...`): optional, on by default when OpenMPI is found.
+find_package(MPI 3.1 QUIET COMPONENTS CXX)
+option(CONDOR_MPI "Distribute `condor rank` over MPI ranks (needs libopenmpi-dev openmpi-bin)"
+       ${MPI_CXX_FOUND})
+if(CONDOR_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR
+    "CONDOR_MPI is ON but no MPI was found. On Debian 12 install it with:\n"
+    "    apt-get install libopenmpi-dev openmpi-bin\n"
+    "or run scripts/install-deps.sh, or configure with -DCONDOR_MPI=OFF.")
+endif()

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libassimp-dev libopenvdb-dev libboost-iostreams-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev libpng-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-meshio
 )
 

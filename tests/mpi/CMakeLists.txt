@@ -1,0 +1,35 @@
+# designs/mpi_rank under mpirun on this machine (loopback only), -np 2 and 3, oversubscribed:
+# the machine may have fewer cores than ranks. Registered with CTest, so CI runs them.
+add_executable(mpi_rank_test mpi_rank_test.cpp)
+target_link_libraries(mpi_rank_test PRIVATE condor::designs MPI::MPI_CXX GTest::gtest
+                                            nlohmann_json::nlohmann_json condor::warnings condor::opt)
+
+# Loopback only: shared memory between the ranks, TCP (if used at all) on lo. OpenMPI leaks
+# by design at exit, which LeakSanitizer would report in the sanitizer build.
+set(CONDOR_MPI_TEST_ENV
+  "OMPI_MCA_btl=self,vader,tcp" "OMPI_MCA_btl_tcp_if_include=lo" "OMPI_MCA_oob_tcp_if_include=lo"
+  "OMPI_MCA_rmaps_base_oversubscribe=1" "ASAN_OPTIONS=detect_leaks=0"
+  "CONDOR_MPI_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/work")
+
+foreach(np 2 3)
+  set(launch ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
+             ${MPIEXEC_PREFLAGS} $<TARGET_FILE:mpi_rank_test> ${MPIEXEC_POSTFLAGS})
+  add_test(NAME mpi_rank_np${np} COMMAND ${launch})
+  set_tests_properties(mpi_rank_np${np} PROPERTIES TIMEOUT 180 PROCESSORS ${np}
+                       ENVIRONMENT "${CONDOR_MPI_TEST_ENV}")
+
+  # A rank that dies: mpirun must end the job (exit code != 0, no hang: TIMEOUT) ...
+  add_test(NAME mpi_rank_crash_np${np}
+           COMMAND ${launch} --gtest_also_run_disabled_tests
+                   --gtest_filter=MpiCrash.DISABLED_RankDiesMidCampaign)
+  set_tests_properties(mpi_rank_crash_np${np} PROPERTIES WILL_FAIL TRUE TIMEOUT 120
+                       PROCESSORS ${np} ENVIRONMENT "${CONDOR_MPI_TEST_ENV}"
+                       FIXTURES_SETUP mpi_crash_np${np})
+  # ... and the same campaign again completes only what is missing (checks that it crashed).
+  add_test(NAME mpi_rank_resume_np${np}
+           COMMAND ${launch} --gtest_also_run_disabled_tests
+                   --gtest_filter=MpiCrash.DISABLED_RerunAfterCrashCompletesWhatIsMissing)
+  set_tests_properties(mpi_rank_resume_np${np} PROPERTIES TIMEOUT 120 PROCESSORS ${np}
+                       ENVIRONMENT "${CONDOR_MPI_TEST_ENV}"
+                       FIXTURES_REQUIRED mpi_crash_np${np})
+endforeach()
