@@ -23,6 +23,6 @@ target_link_libraries(condor_core
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE condor::warnings condor::opt)
 target_compile_features(condor_core PUBLIC cxx_std_20)
-# The sweep kernel's sqrt never sees a negative argument; without errno the compiler may
-# vectorise it (results are unchanged: IEEE sqrt is exact-rounded either way).
-set_source_files_properties(sweep.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The sweep kernel's and the relaxer's sqrt never see a negative argument; without errno the
+# compiler may vectorise them (results are unchanged: IEEE sqrt is exact-rounded either way).
+set_source_files_properties(sweep.cpp relaxer.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -13,7 +13,7 @@ AnnealPreset make_fast() {
   p.description =
       "design screening: one short exponential anneal on all cores, then FIRE relaxation";
   AnnealRun r;
-  r.schedule = {ScheduleKind::exponential, 150, 1e-3};
+  r.schedule = {ScheduleKind::exponential, 100, 1e-3};
   // Step proposals and a moderate start: Cauchy jumps at high eta let cells pass their
   // neighbours, and a short anneal cannot untangle the lattice again.
   r.proposal = Proposal::step;
@@ -24,8 +24,9 @@ AnnealPreset make_fast() {
   r.stop_orientation_range = 0.0;
   p.runs = {r};
   p.relax = true;
-  p.relax_options.max_iterations = 4000;
+  p.relax_options.max_iterations = 2000;
   p.relax_options.force_tolerance = 1e-5;
+  p.pre_relax_iterations = 2000;
   return p;
 }
 

@@ -26,6 +26,13 @@ struct RelaxResult {
   bool converged = false;  ///< the force tolerance was reached within max_iterations
 };
 
+/// The analytic gradient of energy_gradient (core/energy.h): dE/dx_i and dE/ds_i projected on
+/// the sphere, #cells by 3 each, resized; equal to it to rounding (1e-12 relative). Evaluated per
+/// cell on its gathered neighbourhood in flat arrays so that the loop over its 18 springs
+/// vectorises (FIRE spends nearly all its time here). Same result for any thread count.
+void fast_energy_gradient(const Model& model, const State& state, Points& grad_positions,
+                          Points& grad_orientations);
+
 /// Relax `state` in place towards the nearest local minimum of E. Fixed (tethered) cells keep
 /// their positions. A cell never steps out of the working area: a step that would take it from
 /// inside to outside is cancelled for that cell (the penalty P is piecewise constant, so the

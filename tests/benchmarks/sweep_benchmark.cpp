@@ -92,9 +92,10 @@ BENCHMARK_CAPTURE(BM_Sweep, cells1M, 4.1)
     ->UseRealTime()
     ->Iterations(5);
 
-// A whole search with a preset on the ~60k-cell pillar mold, once; reports the energy reached.
-void BM_GroundState(benchmark::State& bench, const char* preset) {
-  const Fixture& f = fixture(1.0);
+// A whole search with a preset on the pillar mold at `scale`, once; reports the energy reached.
+// range(0) is the seed.
+void BM_GroundState(benchmark::State& bench, const char* preset, double scale) {
+  const Fixture& f = fixture(scale);
   GroundStateOptions o;
   o.preset = preset;
   o.seed = std::uint64_t(bench.range(0));
@@ -105,17 +106,33 @@ void BM_GroundState(benchmark::State& bench, const char* preset) {
   bench.counters["cells_outside"] = double(r.energy.cells_outside);
   bench.counters["trial_moves"] = double(r.trial_moves);
 }
-BENCHMARK_CAPTURE(BM_GroundState, fast, "fast")
+BENCHMARK_CAPTURE(BM_GroundState, fast_pillar60k, "fast", 1.0)
     ->Arg(1)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_GroundState, paper, "paper")
+BENCHMARK_CAPTURE(BM_GroundState, paper_pillar60k, "paper", 1.0)
     ->Arg(1)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_GroundState, thorough, "thorough")
+BENCHMARK_CAPTURE(BM_GroundState, thorough_pillar60k, "thorough", 1.0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_GroundState, fast_cells1M, "fast", 4.1)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+// A quarter-size mold (~15k cells) where `thorough` finishes in minutes.
+BENCHMARK_CAPTURE(BM_GroundState, fast_pillar15k, "fast", 0.5)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_GroundState, thorough_pillar15k, "thorough", 0.5)
     ->Arg(1)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)

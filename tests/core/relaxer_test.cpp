@@ -9,6 +9,7 @@
 #include "core/analytic_region.h"
 #include "core/energy.h"
 #include "core/error.h"
+#include "core/rng.h"
 
 #include "test_shapes.h"
 
@@ -23,6 +24,32 @@ Eigen::Matrix3d affine_part(const Points& from, const Points& to) {
   X.col(3).setOnes();
   const Eigen::MatrixXd B = X.colPivHouseholderQr().solve(Eigen::MatrixXd(to));
   return B.topRows(3).transpose();
+}
+
+TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
+  // Same formula as add_spring_gradient, other operation order: agreement to 1e-12 of the largest
+  // gradient component, on a perturbed pillar mold (bulk, surface and tethered cells).
+  PillarBox shape;
+  shape.length = 2000;
+  shape.width = 1200;
+  shape.height = 300;
+  shape.pillar_radius = 150;
+  shape.pillar_x = 700;
+  shape.pillar_y = 350;
+  const PillarBoxRegion region(shape);
+  const Model m = make_model(region, testing::params(100.0, 0.7));
+  State s = cast_state(m.lattice, 12);
+  Rng rng(1, 2);
+  for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+    s.positions.row(c) +=
+        30.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5).transpose();
+  }
+  Points gx, gs, fx, fs;
+  energy_gradient(m, s, gx, gs);
+  fast_energy_gradient(m, s, fx, fs);
+  const double scale_x = gx.cwiseAbs().maxCoeff(), scale_s = gs.cwiseAbs().maxCoeff();
+  EXPECT_LT((fx - gx).cwiseAbs().maxCoeff(), 1e-12 * scale_x);
+  EXPECT_LT((fs - gs).cwiseAbs().maxCoeff(), 1e-12 * scale_s);
 }
 
 TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {

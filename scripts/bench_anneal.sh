@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# End-to-end benchmarks of the ground-state search (issue 4): the sweep kernel's trial-move rate,
+# cost growth with cells, and whole `fast` / `thorough` searches on the pillar mold, with wall
+# time and peak memory. Prints medians; docs/annealing.md records the numbers and the machine.
+#
+#   scripts/bench_anneal.sh [BUILD_DIR] [what...]   what: kernel scaling fast60k thorough60k
+#                                                         fast1M quality15k (default: all)
+# Other engineers share the cores: the load average is printed with every number.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+build="${1:-$here/build/anneal}"
+shift || true
+what=("$@")
+[[ ${#what[@]} -eq 0 ]] && what=(kernel scaling fast60k thorough60k fast1M quality15k)
+bench="$build/tests/benchmarks/bench_sweep"
+if [[ ! -x "$bench" ]]; then
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j2 --target bench_sweep
+fi
+
+machine() {
+  echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores," \
+       "$(awk '/MemTotal/ {printf "%.1f GiB", $2/1048576}' /proc/meminfo)"
+}
+load() { cut -d' ' -f1-3 /proc/loadavg; }
+
+# One benchmark process; prints its result lines, wall time and peak RSS.
+run_one() {
+  local filter="$1"; shift
+  local tmp; tmp="$(mktemp)"
+  echo "== $filter (load before: $(load))"
+  /usr/bin/time -f "wall %e s, peak RSS %M KiB" -o "$tmp" \
+    "$bench" --benchmark_filter="$filter" "$@" 2>&1 | grep -E "^BM_|_median|_mean" || true
+  cat "$tmp"; rm -f "$tmp"
+  echo "   (load after: $(load))"
+}
+
+machine
+for w in "${what[@]}"; do
+  case "$w" in
+    kernel)   run_one 'BM_Sweep/pillar60k' --benchmark_repetitions=5 --benchmark_report_aggregates_only=true ;;
+    scaling)  run_one 'BM_Sweep/cells(10k|100k|1M)' --benchmark_repetitions=3 --benchmark_report_aggregates_only=true ;;
+    fast60k)  for seed in 1 2 3; do run_one "BM_GroundState/fast_pillar60k" ; done ;;
+    thorough60k) run_one 'BM_GroundState/thorough_pillar60k' ;;
+    fast1M)   run_one 'BM_GroundState/fast_cells1M' ;;
+    quality15k) run_one 'BM_GroundState/(fast|thorough)_pillar15k' ;;
+    *) echo "unknown benchmark group: $w" >&2; exit 2 ;;
+  esac
+done
