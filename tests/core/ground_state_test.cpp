@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/analytic_region.h"
@@ -39,6 +41,19 @@ struct CancelAfter : Progress {
   explicit CancelAfter(int n) : left(n) {}
   mutable int left;
   bool cancelled() const override { return --left < 0; }
+};
+
+// Cancels at the first poll after it has seen a report of stage `when`: "anneal", or "relax"
+// after an anneal report (the final relaxation, not the pre-relaxation).
+struct CancelIn : Progress {
+  explicit CancelIn(std::string stage) : when(std::move(stage)) {}
+  std::string when;
+  bool seen_anneal = false, armed = false;
+  void report(const ProgressReport& r) override {
+    if (r.stage == "anneal") seen_anneal = true;
+    if (r.stage == when && (when == "anneal" || seen_anneal)) armed = true;
+  }
+  bool cancelled() const override { return armed; }
 };
 
 std::string message_of(const std::function<void()>& f) {
@@ -138,16 +153,22 @@ TEST_F(GroundState, CancelSavesACheckpointThatResumesToTheSameEnd) {
   GroundStateOptions opt;
   opt.checkpoint_interval_seconds = 1e9;  // only the save on cancellation
   const GroundStateResult full = find_ground_state(model, start, opt);
-  for (int polls : {40, 200}) {  // during the anneal, and during the relaxation
+  auto check = [&](Progress& cancel, const char* label) {
     Recorder rec;
-    CancelAfter cancel(polls);
-    EXPECT_THROW(find_ground_state(model, start, opt, cancel, &rec), Cancelled);
-    ASSERT_EQ(rec.saved.size(), 1u);
+    EXPECT_THROW(find_ground_state(model, start, opt, cancel, &rec), Cancelled) << label;
+    ASSERT_EQ(rec.saved.size(), 1u) << label;
     const GroundStateResult resumed =
         find_ground_state(model, start, opt, null_progress(), nullptr, &rec.saved[0]);
-    EXPECT_TRUE(resumed.state.positions == full.state.positions) << polls;
-    EXPECT_TRUE(resumed.state.orientations == full.state.orientations) << polls;
-  }
+    EXPECT_TRUE(resumed.state.positions == full.state.positions) << label;
+    EXPECT_TRUE(resumed.state.orientations == full.state.orientations) << label;
+    EXPECT_EQ(resumed.trial_moves, full.trial_moves) << label;
+  };
+  CancelAfter in_pre_relax(5);
+  check(in_pre_relax, "pre-relaxation");
+  CancelIn in_anneal("anneal");
+  check(in_anneal, "anneal");
+  CancelIn in_relax("relax");
+  check(in_relax, "final relaxation");
 }
 
 TEST_F(GroundState, RefusesBadPresetsAndCheckpoints) {
