@@ -1,11 +1,11 @@
 #include "geometry/check_mesh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -192,7 +192,9 @@ MeshCheck check_mesh(const TriangleMesh& m) {
   r.self_intersections_checked = true;
   r.closed = r.border_edges == 0 && CGAL::is_closed(sm);
   if (!r.closed) return r;
-  r.volume = PMP::volume(sm);
+  // Not PMP::volume: it sums tetrahedra about the origin, which loses digits for CAD parts far
+  // from it; the centroid-based sum is the same formula without the cancellation.
+  r.volume = soup_volume(m);
   const Aabb box = mesh_bounds(m);
   const double diagonal = box.extent().norm();
   // Relative to the bounding box: a flat, closed sheet encloses round-off, not space.
@@ -210,14 +212,6 @@ void require_sound_mesh(const TriangleMesh& mesh, const std::string& label) {
 }
 
 double mesh_volume(const TriangleMesh& mesh) {
-  MeshCheck topo;
-  topo.faces = std::size_t(mesh.faces.rows());
-  check_topology(mesh, topo);
-  if (topo.border_edges == 0 && topo.non_manifold_edges == 0 && topo.non_manifold_vertices == 0 &&
-      topo.inconsistent_edges == 0) {
-    SurfaceMesh sm;
-    if (build_surface_mesh(mesh, sm) && CGAL::is_closed(sm)) return PMP::volume(sm);
-  }
   return soup_volume(mesh);
 }
 

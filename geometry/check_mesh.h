@@ -41,8 +41,9 @@ MeshCheck check_mesh(const TriangleMesh& mesh);
 /// and body, e.g. "cavity.stl, body 1".
 void require_sound_mesh(const TriangleMesh& mesh, const std::string& label);
 
-/// Signed volume enclosed by a closed, consistently oriented mesh, µm^3 (CGAL PMP::volume; the
-/// divergence-theorem sum when the mesh is not a closed 2-manifold, which is then meaningless).
+/// Signed volume enclosed by a closed, consistently oriented mesh, µm^3: the divergence-theorem
+/// sum of PMP::volume, taken about the centroid (no cancellation for parts far from the origin).
+/// Meaningless for a mesh that is not closed.
 double mesh_volume(const TriangleMesh& mesh);
 
 }  // namespace condor

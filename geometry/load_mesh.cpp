@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 
 #include "core/error.h"
@@ -160,10 +159,13 @@ std::vector<TriangleMesh> load_mesh_bodies(const std::filesystem::path& file, do
   if (!std::filesystem::exists(file, ec)) throw InvalidInput(label + ": no such file");
   if (std::filesystem::is_directory(file, ec))
     throw InvalidInput(label + ": is a folder, not a mesh file");
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) throw InvalidInput(label + ": cannot read the file size (" + ec.message() + ")");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InvalidInput(label + ": cannot open the file for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InvalidInput(label + ": read error");
+  std::string bytes(size, '\0');
+  if (size > 0 && !in.read(bytes.data(), std::streamsize(size)))
+    throw InvalidInput(label + ": read error");
   std::string ext = file.extension().string();
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
   if (ext.empty()) throw InvalidInput(label + ": no file extension to tell the mesh format by");

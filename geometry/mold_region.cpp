@@ -6,6 +6,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
+#include <Eigen/Geometry>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Composite.h>
 #include <openvdb/tools/Interpolation.h>
@@ -74,7 +75,8 @@ std::string body_label(const std::string& file, std::size_t body) {
 }
 
 std::string tether_label(const MoldSpec& s, std::size_t body) {
-  if (s.tether_labels.size() == s.tethers.size()) return s.tether_labels[body];
+  if (s.tethers.size() > 1 && s.tether_labels.size() == s.tethers.size())
+    return s.tether_labels[body];
   return body_label(s.tether_labels.size() == 1 ? s.tether_labels[0] : "tether", body);
 }
 
@@ -163,6 +165,11 @@ bool MoldRegion::in_tether(const Vec3& p) const {
 
 bool MoldRegion::in_penalty(const Vec3& p) const {
   return !in_working_area(p);
+}
+
+bool MoldRegion::exact_in_working_area(const Vec3& p) const {
+  if (!p.allFinite()) return false;
+  return impl_->cavity_exact->inside(p) && !(impl_->tether_exact && impl_->tether_exact->inside(p));
 }
 
 double MoldRegion::working_area_volume() const {
@@ -286,10 +293,13 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
     const float ex_band = kHalfWidth + float(spec.capture_distance / spec.voxel);
     for (std::size_t b = 0; b < spec.tethers.size(); ++b) {
       to_vdb(spec.tethers[b], pts, tris);
+      // meshToVolume, unlike meshToLevelSet, takes the points in index space.
+      for (auto& q : pts) q /= float(spec.voxel);
       openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
       Grid::Ptr body = openvdb::tools::meshToVolume<Grid>(adapter, *xf, ex_band, kHalfWidth);
       // A tether holds gel only where it reaches into the cavity.
-      Grid::Ptr overlap = openvdb::tools::csgIntersectionCopy(*impl->cavity, *body);
+      Grid::Ptr overlap = impl->cavity->deepCopy();
+      openvdb::tools::csgIntersection(*overlap, *body->deepCopy());
       const double overlap_volume = volume_of(*overlap);
       const double cell = spec.voxel * spec.voxel * spec.voxel;
       if (!(overlap_volume > 0.5 * cell)) {
@@ -311,9 +321,11 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
     const TriangleMesh tether_all = merge_meshes(spec.tethers);
     impl->tether_exact = std::make_unique<ExactSide>(tether_all);
     impl->tether_box = mesh_bounds(tether_all);
-    impl->working = openvdb::tools::csgDifferenceCopy(*impl->cavity, *impl->tether);
-    impl->tether_volume =
-        volume_of(*openvdb::tools::csgIntersectionCopy(*impl->cavity, *impl->tether));
+    impl->working = impl->cavity->deepCopy();
+    openvdb::tools::csgDifference(*impl->working, *impl->tether->deepCopy());
+    Grid::Ptr held = impl->cavity->deepCopy();
+    openvdb::tools::csgIntersection(*held, *impl->tether->deepCopy());
+    impl->tether_volume = volume_of(*held);
   } else {
     impl->working = impl->cavity->deepCopy();
   }
@@ -331,7 +343,8 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
           openvdb::Vec3s(float(lo.x()), float(lo.y()), float(lo.z())),
           openvdb::Vec3s(float(hi.x()), float(hi.y()), float(hi.z()))),
       *xf, kHalfWidth);
-  impl->penalty = openvdb::tools::csgDifferenceCopy(*box, *impl->working);
+  openvdb::tools::csgDifference(*box, *impl->working->deepCopy());
+  impl->penalty = box;
   return std::unique_ptr<MoldRegion>(new MoldRegion(std::move(impl)));
 }
 

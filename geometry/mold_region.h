@@ -40,6 +40,9 @@ class MoldRegion : public Region {
   bool in_tether(const Vec3& p) const override;
   /// Not in the working area. Thread-safe.
   bool in_penalty(const Vec3& p) const override;
+  /// in_working_area decided by CGAL's exact test alone, never the level sets: slow; the
+  /// reference the fast path is tested against.
+  bool exact_in_working_area(const Vec3& p) const;
 
   /// Volume of the working-area level set, µm^3.
   double working_area_volume() const;

@@ -1,5 +1,9 @@
 #include "geometry/repair_mesh.h"
 
+// GCC 12 at -O3 reports a false "potential null pointer dereference" inside CGAL's
+// repair_polygon_soup.h (std::vector::resize of a polygon); nothing in this file dereferences null.
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>

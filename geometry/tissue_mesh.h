@@ -12,9 +12,11 @@ namespace condor {
 /// is undeformed), so that contracted tissue gets the same surface as uncontracted tissue.
 struct TissueSurfaceOptions {
   double particle_radius = 1.0;  ///< spheres of radius R = this * h fill every FCC hole (> 0.71)
-  /// The surface lies this * h beyond the outer cells: half the FCC (100) interplanar spacing,
-  /// a / 4 = 0.354 l0, where the outer cells' Voronoi cells end.
-  double boundary_offset = 0.354;
+  /// The erosion stops this * h short of the dilation. Calibrated so that an undeformed box of
+  /// cells encloses cells * l0^3/sqrt(2); the tests then find cylinders and deformed lattices
+  /// within 2% of core's cell volumes. (Half the FCC (100) spacing, 0.354, would be the answer
+  /// for a flat surface; eroding the bumpy union of spheres moves further in.)
+  double boundary_offset = 0.48;
   double voxel = 0.2;  ///< voxel edge of the level set, * h
 };
 

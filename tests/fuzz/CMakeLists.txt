@@ -1,1 +1,19 @@
 # libFuzzer targets (CONDOR_FUZZ=ON, clang): mesh loading + checking, design-file parsing.
+# CTest runs each for a fixed number of executions from its committed seed corpus; new inputs go
+# to a scratch corpus in the build folder, never into the source tree.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "CONDOR_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+function(condor_add_fuzzer name source corpus)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE condor::warnings condor::opt ${ARGN})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
+  add_test(NAME ${name}
+           COMMAND ${name} -runs=5000 -max_len=4096 -timeout=20 -rss_limit_mb=2048
+                   ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+endfunction()
+
+condor_add_fuzzer(fuzz_mesh_load fuzz_mesh_load.cpp mesh condor::geometry condor::core)
