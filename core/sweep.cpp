@@ -63,11 +63,11 @@ inline Vec3 position_step(Rng& rng, Proposal p, double range) {
 inline Vec3 orientation_step(Rng& rng, Proposal p, double range, const Vec3& s) {
   const double a = range * variate(rng, p);
   Vec3 w;
-  for (;;) {
-    const auto [u1, u2] = two_uniforms(rng);
-    const auto [u3, u4] = two_uniforms(rng);
-    (void)u4;
-    w = Vec3(2.0 * u1 - 1.0, 2.0 * u2 - 1.0, 2.0 * u3 - 1.0);
+  for (;;) {  // three 21-bit coordinates per draw: plenty for a proposal direction
+    const std::uint64_t u = rng.next_u64();
+    constexpr double kScale = 0x1.0p-20;  // maps [0, 2^21) onto [0, 2)
+    w = Vec3(double(u & 0x1fffff) * kScale - 1.0, double((u >> 21) & 0x1fffff) * kScale - 1.0,
+             double((u >> 42) & 0x1fffff) * kScale - 1.0);
     if (w.squaredNorm() < 1.0) break;
   }
   const Vec3 t = s + a * w;

@@ -20,14 +20,15 @@
 namespace condor {
 namespace {
 
+// A few hundred cells, four pillars with tethered cells: small enough for CI.
 PillarBox small_pillars() {
   PillarBox s;
-  s.length = 2000;
-  s.width = 1200;
-  s.height = 300;
-  s.pillar_radius = 150;
-  s.pillar_x = 700;
-  s.pillar_y = 350;
+  s.length = 1400;
+  s.width = 900;
+  s.height = 250;
+  s.pillar_radius = 120;
+  s.pillar_x = 450;
+  s.pillar_y = 250;
   s.capture_distance = 60;
   return s;
 }
@@ -111,12 +112,15 @@ TEST_F(GroundState, BeatsASinglePlainAnneal) {
   EXPECT_LT(fast.energy.total(), e_plain);
   EXPECT_LT(fast.energy.total(), total_energy(model, start));
   // Tethered cells kept their cast positions.
+  std::size_t fixed = 0;
   for (std::size_t c = 0; c < model.lattice.cells(); ++c) {
     if (model.lattice.fixed[c]) {
+      ++fixed;
       EXPECT_EQ(fast.state.positions.row(Eigen::Index(c)),
                 model.lattice.reference_positions.row(Eigen::Index(c)));
     }
   }
+  EXPECT_GT(fixed, 0u);
 }
 
 TEST_F(GroundState, BitIdenticalForOneAndTwoThreads) {
