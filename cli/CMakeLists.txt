@@ -3,6 +3,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cli/version.h @O
 
 add_executable(condor
   main.cpp
+  command_check.cpp
   command_delta.cpp
   command_pending.cpp
 )

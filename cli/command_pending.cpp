@@ -24,8 +24,5 @@ int run_calibrate(const CalibrateOptions&) {
 int run_voxelize(const VoxelizeOptions&) {
   return not_yet("voxelize");
 }
-int run_check(const CheckOptions&) {
-  return not_yet("check");
-}
 
 }  // namespace condor::cli

@@ -10,3 +10,7 @@ target_link_libraries(bench_energy PRIVATE condor::core)
 
 condor_add_benchmark(bench_sweep sweep_benchmark.cpp)
 target_link_libraries(bench_sweep PRIVATE condor::core)
+
+condor_add_benchmark(bench_geometry geometry_benchmark.cpp ${PROJECT_SOURCE_DIR}/tests/geometry/test_meshes.cpp)
+target_include_directories(bench_geometry PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_geometry PRIVATE condor::geometry condor::core)
