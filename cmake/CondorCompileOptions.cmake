@@ -1,10 +1,11 @@
 # Flags every condor target links, as INTERFACE targets (pbrt-v4's pbrt_warnings / pbrt_opt).
+# No -Wnull-dereference: GCC 12 at -O3 reports false positives inside libstdc++ streams.
 
 add_library(condor_warnings INTERFACE)
 add_library(condor::warnings ALIAS condor_warnings)
 target_compile_options(condor_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(CONDOR_WERROR)
   target_compile_options(condor_warnings INTERFACE -Werror)
 endif()
