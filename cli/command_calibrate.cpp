@@ -1,0 +1,134 @@
+// condor calibrate: fit rho0' to contraction-assay data (designs/calibration.h).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/version.h"
+#include "core/error.h"
+#include "designs/assay_data.h"
+#include "designs/calibration.h"
+#include "designs/run_design.h"
+
+namespace condor::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) {
+  g_interrupted = true;
+  std::signal(SIGINT, SIG_DFL);
+}
+struct InterruptProgress : Progress {
+  bool cancelled() const override { return g_interrupted; }
+};
+
+// Where the sample designs live: $CONDOR_SHARE_DIR, an installed <prefix>/share/condor next to
+// bin/, or the source tree's share/ above a build folder.
+std::vector<fs::path> share_dirs() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("CONDOR_SHARE_DIR")) dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    dirs.push_back(exe.parent_path().parent_path() / "share" / "condor");
+    fs::path up = exe.parent_path();
+    for (int i = 0; i < 5 && !up.empty() && up != up.root_path(); ++i, up = up.parent_path())
+      dirs.push_back(up / "share");
+  }
+  return dirs;
+}
+
+fs::path default_well() {
+  std::string looked;
+  for (const fs::path& dir : share_dirs())
+    for (const char* name :
+         {"designs/well-96/well-96.toml", "designs/well-96.toml", "designs/well-96/design.toml"}) {
+      const fs::path p = dir / name;
+      if (fs::exists(p)) return p;
+      if (looked.empty()) looked = p.string();
+    }
+  throw InvalidInput(
+      "condor calibrate: no --well given and the 96-well sample design was not "
+      "found (e.g. " +
+      looked + "); give --well WELL.toml or set CONDOR_SHARE_DIR");
+}
+
+// Curves outlive one calibration: the same well serves every assay of every cell type.
+fs::path cache_dir(const fs::path& out) {
+  if (const char* env = std::getenv("CONDOR_CACHE_DIR")) return fs::path(env) / "well-curves";
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return fs::path(xdg) / "condor" / "well-curves";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::path(home) / ".cache" / "condor" / "well-curves";
+  return out / "cache";
+}
+
+}  // namespace
+
+int run_calibrate(const CalibrateOptions& o) {
+  const std::vector<AssayPoint> assay = read_assay_csv(o.data);  // bad data fails before any run
+  const fs::path well = o.well.empty() ? default_well() : fs::path(o.well);
+  const fs::path out = o.out;
+  const bool show = o.progress || ::isatty(STDERR_FILENO);
+
+  WellCurveOptions options;
+  options.threads = o.threads;
+  options.solver_version = kVersion;
+  options.cache_dir = cache_dir(out);
+  InterruptProgress progress;
+  g_interrupted = false;
+  const auto previous = std::signal(SIGINT, on_sigint);
+  ContractionCurve curve;
+  try {
+    if (show)
+      std::cerr << "calibrate: contraction-versus-Delta curve of " << well.string() << " (cache "
+                << options.cache_dir.string() << ")\n";
+    curve = well_contraction_curve(
+        well, options, [](const RunRequest& r, Progress& p) { return run_design(r, p); }, progress,
+        [&](int done, int total) {
+          if (show) std::cerr << "\rcalibrate: curve point " << done << "/" << total << std::flush;
+        });
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    if (show) std::cerr << "\n";
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  if (show) std::cerr << "\n";
+
+  const CalibrationResult result = calibrate(assay, curve);
+  write_calibration(result, out, fs::path(o.data).filename().string());
+
+  std::printf("simulated radial contraction of %s:\n", well.string().c_str());
+  for (std::size_t i = 0; i < curve.delta.size(); ++i)
+    std::printf("  Delta %.3f  contraction %.4f\n", curve.delta[i], curve.contraction[i]);
+  std::printf("%10s %12s %8s %7s %8s %8s %8s %9s\n", "line", "density", "c_r", "sd_r", "Delta",
+              "sigma", "fit", "residual");
+  for (const DeltaEstimate& e : result.points) {
+    if (!e.used) {
+      std::printf("%10d %12.4g  left out: %s\n", e.measured.line, e.measured.density,
+                  e.note.c_str());
+      continue;
+    }
+    std::printf("%10d %12.4g %8.4f %7.4f %8.4f %8.4f %8.4f %9.4f\n", e.measured.line,
+                e.measured.density, e.radial.contraction, e.radial.sd, e.delta, e.sigma,
+                e.delta - e.residual, e.residual);
+  }
+  const Rho0Fit& f = result.fit;
+  std::printf("rho0' = %.4g cells/ml, %g%% CI [%.4g, %.4g] (se %.3g, %d points, chi^2 %.3g)\n",
+              f.rho0_prime, 100 * f.confidence, f.ci_low, f.ci_high, f.standard_error, f.points,
+              f.chi2);
+  std::printf("method: %s\n", f.method.c_str());
+  std::printf("wrote %s and %s\n", (out / "calibration.json").string().c_str(),
+              (out / "delta_vs_density.svg").string().c_str());
+  return 0;
+}
+
+}  // namespace condor::cli

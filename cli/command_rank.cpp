@@ -1,0 +1,149 @@
+// condor rank: every design x Delta x seed, ranked (designs/ranking.h).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "cli/mpi_environment.h"
+#include "core/error.h"
+#include "designs/ranking.h"
+#if CONDOR_WITH_MPI
+#include "designs/mpi_rank.h"
+#endif
+
+namespace condor::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) {
+  g_interrupted = true;
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
+}
+
+// Ctrl-C asks the running anneals to stop at their next safe point; they save a checkpoint and
+// the next `condor rank` resumes them.
+struct InterruptProgress : Progress {
+  bool cancelled() const override { return g_interrupted; }
+};
+
+std::string duration(double seconds) {
+  if (!(seconds >= 0)) return "?";
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", s);
+  return buf;
+}
+
+#if CONDOR_WITH_MPI
+// CONDOR_RUN_TIMEOUT: seconds after which a run an MPI rank has not reported counts as failed.
+double run_timeout_from_environment() {
+  const char* v = std::getenv("CONDOR_RUN_TIMEOUT");
+  if (!v || !*v) return 0.0;
+  char* end = nullptr;
+  const double t = std::strtod(v, &end);
+  if (*end != '\0' || !(t >= 0))
+    throw InvalidInput(std::string("CONDOR_RUN_TIMEOUT = '") + v +
+                       "' (must be a number of seconds >= 0; 0 = no timeout)");
+  return t;
+}
+#endif
+
+}  // namespace
+
+int run_rank(const RankOptions& o) {
+  RankRequest request;
+  for (const auto& d : o.designs) request.designs.emplace_back(d);
+  if (!o.deltas.empty()) request.deltas = o.deltas;
+  request.seeds = o.seeds;
+  request.preset = o.preset;
+  request.out_dir = o.out;
+  request.threads = o.threads;
+
+  const bool show = o.progress || ::isatty(STDERR_FILENO);
+  auto on_status = [&](const RankStatus& s) {
+    if (s.last && !s.last->ok)
+      std::cerr << (show ? "\r" : "") << "condor rank: " << request.designs[s.last->design].string()
+                << " (delta " << s.last->delta << ", seed " << s.last->seed
+                << "): " << s.last->error << "\n";
+    if (!show) return;
+    std::cerr << "\rrank: " << s.runs_done << "/" << s.runs_total << " runs, " << s.designs_done
+              << "/" << s.designs_total << " designs done, elapsed " << duration(s.elapsed_seconds)
+              << ", ETA " << duration(s.seconds_left) << "   " << std::flush;
+  };
+  InterruptProgress progress;
+  g_interrupted = false;
+  const auto previous = std::signal(SIGINT, on_sigint);
+  RankResult result;
+  std::vector<int> lost_ranks;  // MPI ranks that stopped answering (CONDOR_RUN_TIMEOUT)
+  try {
+#if CONDOR_WITH_MPI
+    // Under `mpirun -np N`: rank 0 hands the runs out and writes the ranking, the other ranks
+    // run them (designs/mpi_rank.h); --threads is then per rank.
+    if (const MpiEnvironment* mpi = MpiEnvironment::current(); mpi && mpi->distributed()) {
+      MpiRankOptions mo;
+      mo.threads_per_rank = o.threads;
+      mo.run_timeout_seconds = run_timeout_from_environment();
+      MpiRankOutcome out = rank_designs_mpi(request, mo, {}, {}, on_status, progress);
+      if (!out.result) {
+        std::signal(SIGINT, previous);
+        return 0;  // a worker rank: rank 0 reports
+      }
+      result = std::move(*out.result);
+      lost_ranks = std::move(out.lost_ranks);
+    } else
+#endif
+      result = rank_designs(request, {}, {}, on_status, progress);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    if (show) std::cerr << "\n";
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  if (show) std::cerr << "\n";
+  write_ranking(result, request.out_dir);
+
+  int ranked = 0;
+  std::printf("%4s  %-28s %8s %8s %9s %8s %10s %8s %11s %8s\n", "rank", "design", "robust", "worst",
+              "alignment", "aligned", "uniformity", "tether", "contraction", "cells");
+  for (const DesignRank& r : result.designs) {
+    if (!r.ok) continue;
+    ++ranked;
+    std::printf("%4d  %-28s %8.3f %8.3f %9.3f %8.3f %10.3f %8.3f %10.1f%% %8zu\n", r.rank,
+                r.name.c_str(), r.robust_score, r.worst_score, r.mean.alignment,
+                r.mean.aligned_fraction, r.mean.uniformity, r.mean.tether_misalignment,
+                100.0 * r.contraction, r.cells);
+  }
+  for (const DesignRank& r : result.designs)
+    if (!r.ok) std::printf("   -  %-28s failed: %s\n", r.name.c_str(), r.error.c_str());
+  int reused = 0;
+  for (const RankRun& r : result.runs) reused += r.reused;
+  std::printf(
+      "%zu runs (%d from an earlier invocation) in %.1f s; ranking.csv, ranking.json, "
+      "ranking.md in %s\n",
+      result.runs.size(), reused, result.wall_seconds, request.out_dir.string().c_str());
+#if CONDOR_WITH_MPI
+  if (!lost_ranks.empty() && !release_lost_ranks(lost_ranks, 10.0).empty()) {
+    // MPI_Finalize would wait for them for ever.
+    std::cerr << "condor rank: " << lost_ranks.size()
+              << " MPI rank(s) stopped answering; ranking written, ending the job\n";
+    std::fflush(stdout);
+    MpiEnvironment::current()->abort(1);
+  }
+#endif
+  if (ranked == 0) {
+    std::cerr << "condor rank: every design failed (errors above and in "
+              << (request.out_dir / "ranking.md").string() << ")\n";
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace condor::cli
