@@ -11,22 +11,25 @@ AnnealPreset make_fast() {
   AnnealPreset p;
   p.name = "fast";
   p.description =
-      "design screening: one short exponential anneal on all cores, then FIRE relaxation";
+      "design screening: one exponential anneal of 300 sweeps on all cores, then FIRE "
+      "relaxation";
   AnnealRun r;
-  r.schedule = {ScheduleKind::exponential, 100, 1e-3};
-  // Step proposals and a moderate start: Cauchy jumps at high eta let cells pass their
-  // neighbours, and a short anneal cannot untangle the lattice again.
+  // Measured on the 12k-cell pillar mold (docs/annealing.md): a hot anneal of the cast gel, then
+  // FIRE, beats relaxing first and annealing the contracted gel (the orientation pattern freezes
+  // in a worse basin). Cauchy proposals end lower still at Delta = 0.8, but their long jumps let
+  // cells pass their neighbours and the short anneal leaves the lattice tangled (E > 0 at
+  // Delta = 0), so `fast` uses step proposals.
+  r.schedule = {ScheduleKind::exponential, 300, 1e-3};
   r.proposal = Proposal::step;
   r.range_mode = RangeMode::variable;
-  r.initial_acceptance = 0.5;
+  r.initial_acceptance = 0.8;
   r.trials = {1, 3, 0};
   r.stop_position_range = 0.0;  // end with the schedule; FIRE does the rest
   r.stop_orientation_range = 0.0;
   p.runs = {r};
   p.relax = true;
-  p.relax_options.max_iterations = 2000;
+  p.relax_options.max_iterations = 4000;
   p.relax_options.force_tolerance = 1e-5;
-  p.pre_relax_iterations = 2000;
   return p;
 }
 
