@@ -1,0 +1,83 @@
+#include "designs/run_summary.h"
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace condor {
+
+std::string summary_json_text(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["design"] = s.design;
+  j["out_dir"] = s.out_dir.string();
+  j["cells"] = s.cells;
+  j["springs"] = s.springs;
+  j["fixed_cells"] = s.fixed_cells;
+  j["l0_um"] = s.l0;
+  j["delta"] = s.delta;
+  j["seed"] = s.seed;
+  j["preset"] = s.preset;
+  j["energy"] = s.energy;
+  j["elastic_energy"] = s.elastic_energy;
+  j["penalty_energy_per_cell"] = s.penalty;
+  j["cells_outside"] = s.cells_outside;
+  j["runtime_seconds"] = s.runtime_seconds;
+  j["trial_moves"] = s.trial_moves;
+  nlohmann::ordered_json c = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : s.contraction) c[k] = v;
+  j["contraction"] = c;
+  j["scores"] = {{"alignment", s.scores.alignment},
+                 {"aligned_fraction", s.scores.aligned_fraction},
+                 {"uniformity", s.scores.uniformity},
+                 {"tether_misalignment", s.scores.tether_misalignment},
+                 {"score", s.scores.score}};
+  return j.dump(2) + "\n";
+}
+
+RunSummary parse_summary(std::string_view text, const std::string& label) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InvalidInput(label + ": not valid JSON (" + e.what() + ")");
+  }
+  auto get = [&](const nlohmann::json& obj, const char* key,
+                 const std::string& path) -> const nlohmann::json& {
+    if (!obj.is_object() || !obj.contains(key))
+      throw InvalidInput(label + ": missing key '" + path + "'");
+    return obj.at(key);
+  };
+  RunSummary s;
+  try {
+    s.design = get(j, "design", "design").get<std::string>();
+    s.out_dir = j.value("out_dir", std::string());
+    s.cells = get(j, "cells", "cells").get<std::size_t>();
+    s.springs = get(j, "springs", "springs").get<std::size_t>();
+    s.fixed_cells = j.value("fixed_cells", std::size_t{0});
+    s.l0 = j.value("l0_um", 0.0);
+    s.delta = get(j, "delta", "delta").get<double>();
+    s.seed = get(j, "seed", "seed").get<std::uint64_t>();
+    s.preset = j.value("preset", std::string());
+    s.energy = get(j, "energy", "energy").get<double>();
+    s.elastic_energy = j.value("elastic_energy", 0.0);
+    s.penalty = get(j, "penalty_energy_per_cell", "penalty_energy_per_cell").get<double>();
+    s.cells_outside = get(j, "cells_outside", "cells_outside").get<std::size_t>();
+    s.runtime_seconds = get(j, "runtime_seconds", "runtime_seconds").get<double>();
+    s.trial_moves = get(j, "trial_moves", "trial_moves").get<std::uint64_t>();
+    for (const auto& [k, v] : get(j, "contraction", "contraction").items())
+      s.contraction[k] = v.get<double>();
+    const auto& sc = get(j, "scores", "scores");
+    s.scores.alignment = get(sc, "alignment", "scores.alignment").get<double>();
+    s.scores.aligned_fraction =
+        get(sc, "aligned_fraction", "scores.aligned_fraction").get<double>();
+    s.scores.uniformity = get(sc, "uniformity", "scores.uniformity").get<double>();
+    s.scores.tether_misalignment =
+        get(sc, "tether_misalignment", "scores.tether_misalignment").get<double>();
+    s.scores.score = get(sc, "score", "scores.score").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInput(label + ": a key has the wrong type (" + e.what() + ")");
+  }
+  return s;
+}
+
+}  // namespace condor

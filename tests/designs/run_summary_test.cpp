@@ -1,0 +1,62 @@
+#include "designs/run_summary.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace condor {
+namespace {
+
+TEST(RunSummary, JsonRoundTripsExactly) {
+  RunSummary s;
+  s.design = "pillar";
+  s.out_dir = "condor-out/pillar";
+  s.cells = 59871;
+  s.springs = 500000;
+  s.fixed_cells = 1234;
+  s.l0 = 100;
+  s.delta = 0.8;
+  s.energy = 1.0 / 3.0 * 1e7;
+  s.elastic_energy = 0.1 + 0.2;
+  s.penalty = 1e4;
+  s.cells_outside = 3;
+  s.seed = 18446744073709551615ull;
+  s.trial_moves = 123456789012ull;
+  s.preset = "fast";
+  s.runtime_seconds = 12.5;
+  s.contraction = {{"radial", 0.31}, {"width_center", 0.42}};
+  s.scores = {0.5, 0.25, 0.9, 0.1, 0.6};
+  const std::string text = summary_json_text(s);
+  for (const char* key : {"\"design\"", "\"cells\"", "\"springs\"", "\"delta\"", "\"seed\"",
+                          "\"energy\"", "\"penalty_energy_per_cell\"", "\"cells_outside\"",
+                          "\"runtime_seconds\"", "\"trial_moves\"", "\"contraction\"", "\"radial\"",
+                          "\"width_center\"", "\"scores\"", "\"alignment\"", "\"aligned_fraction\"",
+                          "\"uniformity\"", "\"tether_misalignment\"", "\"score\""}) {
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  }
+  const RunSummary b = parse_summary(text, "summary.json");
+  EXPECT_EQ(b.design, s.design);
+  EXPECT_EQ(b.cells, s.cells);
+  EXPECT_EQ(b.energy, s.energy);  // bit-exact through 17 digits
+  EXPECT_EQ(b.elastic_energy, s.elastic_energy);
+  EXPECT_EQ(b.seed, s.seed);
+  EXPECT_EQ(b.trial_moves, s.trial_moves);
+  EXPECT_EQ(b.contraction, s.contraction);
+  EXPECT_EQ(b.scores.uniformity, s.scores.uniformity);
+  EXPECT_EQ(b.scores.score, s.scores.score);
+}
+
+TEST(RunSummary, MissingKeysAreNamed) {
+  try {
+    parse_summary(R"({"design": "x"})", "out/summary.json");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("out/summary.json: missing key 'cells'"),
+              std::string::npos);
+  }
+  EXPECT_THROW(parse_summary("{", "s.json"), InvalidInput);
+  EXPECT_THROW(parse_summary(R"({"design": 3})", "s.json"), InvalidInput);
+}
+
+}  // namespace
+}  // namespace condor
