@@ -40,10 +40,6 @@ struct AnnealPreset {
   std::vector<AnnealRun> runs;  ///< each starts from the start state; the lowest energy is kept
   bool relax = true;            ///< FIRE-relax each run's result (positions and orientations)
   RelaxOptions relax_options;
-  /// FIRE steps on the start state before each anneal (0 = none): the gel contracts first, so
-  /// that the anneal explores orientations in the contracted shape, where the tension that
-  /// aligns the cells lives, instead of in the cast lattice.
-  int pre_relax_iterations = 0;
 };
 
 /// The preset called `name`. Throws InvalidInput naming the preset and listing the known ones.

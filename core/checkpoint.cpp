@@ -157,7 +157,7 @@ AnnealCheckpoint decode_checkpoint(const std::string& bytes) {
     c.best.orientations = r.get_points(c.cells);
   }
   if (r.pos() != content.size()) throw InvalidInput("checkpoint is corrupt: trailing bytes");
-  if (c.stage > 2) throw InvalidInput("checkpoint is corrupt: stage " + std::to_string(c.stage));
+  if (c.stage > 1) throw InvalidInput("checkpoint is corrupt: stage " + std::to_string(c.stage));
   return c;
 }
 

@@ -92,17 +92,6 @@ struct Driver {
 
   void start_run(const AnnealRun& r, AnnealCheckpoint& ck) {
     ck.state = start;
-    if (preset.pre_relax_iterations > 0) {
-      RelaxOptions o = preset.relax_options;
-      o.max_iterations = preset.pre_relax_iterations;
-      try {
-        relax(model, ck.state, o, progress);
-      } catch (const Cancelled&) {
-        ck.stage = 2;  // a resume starts this run afresh (it is deterministic)
-        save(ck);
-        throw;
-      }
-    }
     ck.stage = 0;
     ck.sweep = 0;
     ck.position_range = r.initial_position_range * model.lattice.l0;
@@ -234,7 +223,7 @@ GroundStateResult find_ground_state(const Model& model, const State& start,
       d.sweeps_before_run = 0;
       for (std::uint32_t i = 0; i < ck.run; ++i)
         d.sweeps_before_run += preset.runs[i].schedule.sweeps;
-      if (!resumed || ck.stage == 2) d.start_run(r, ck);
+      if (!resumed) d.start_run(r, ck);
       resumed = false;
       d.anneal(r, ck);
       d.finish_run(ck);

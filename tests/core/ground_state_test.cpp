@@ -45,7 +45,7 @@ struct CancelAfter : Progress {
 };
 
 // Cancels at the first poll after it has seen a report of stage `when`: "anneal", or "relax"
-// after an anneal report (the final relaxation, not the pre-relaxation).
+// after an anneal report.
 struct CancelIn : Progress {
   explicit CancelIn(std::string stage) : when(std::move(stage)) {}
   std::string when;
@@ -167,8 +167,8 @@ TEST_F(GroundState, CancelSavesACheckpointThatResumesToTheSameEnd) {
     EXPECT_TRUE(resumed.state.orientations == full.state.orientations) << label;
     EXPECT_EQ(resumed.trial_moves, full.trial_moves) << label;
   };
-  CancelAfter in_pre_relax(5);
-  check(in_pre_relax, "pre-relaxation");
+  CancelAfter early(5);
+  check(early, "first sweeps");
   CancelIn in_anneal("anneal");
   check(in_anneal, "anneal");
   CancelIn in_relax("relax");
