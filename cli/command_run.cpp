@@ -1,0 +1,95 @@
+// condor run: parse -> designs::run_design -> print the summary's headline numbers.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "core/progress.h"
+#include "designs/run_design.h"
+
+namespace condor::cli {
+namespace {
+
+// One status line on stderr, rewritten in place on a terminal, at most a few times a second.
+class StderrProgress final : public Progress {
+ public:
+  explicit StderrProgress(bool terminal) : terminal_(terminal) {}
+  ~StderrProgress() override {
+    if (shown_ && terminal_) std::fputc('\n', stderr);
+  }
+  void report(const ProgressReport& r) override {
+    const auto now = std::chrono::steady_clock::now();
+    const bool new_stage = r.stage != stage_;
+    if (!new_stage && now - last_ < std::chrono::milliseconds(terminal_ ? 200 : 2000)) return;
+    last_ = now;
+    stage_ = std::string(r.stage);
+    std::string line = "condor: " + stage_;
+    char buf[160];
+    if (r.fraction >= 0) {
+      std::snprintf(buf, sizeof buf, " %5.1f%%", 100.0 * r.fraction);
+      line += buf;
+    }
+    if (r.energy != 0.0) {
+      std::snprintf(buf, sizeof buf, "  E %.6g", r.energy);
+      line += buf;
+    }
+    if (r.eta >= 0) {
+      std::snprintf(buf, sizeof buf, "  eta %.3g", r.eta);
+      line += buf;
+    }
+    if (r.acceptance >= 0) {
+      std::snprintf(buf, sizeof buf, "  acceptance %.2f", r.acceptance);
+      line += buf;
+    }
+    if (r.seconds_left >= 0) {
+      std::snprintf(buf, sizeof buf, "  ETA %.0f s", r.seconds_left);
+      line += buf;
+    }
+    if (terminal_) {
+      std::fprintf(stderr, "\r%-100s", line.c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+    shown_ = true;
+  }
+
+ private:
+  bool terminal_;
+  bool shown_ = false;
+  std::string stage_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+int run_run(const RunOptions& o) {
+  RunRequest req;
+  req.design_file = o.design;
+  req.out_dir = o.out;
+  req.delta = o.delta;
+  req.seed = o.seed;
+  req.preset = o.preset;
+  req.l0 = o.l0;
+  req.threads = o.threads;
+  req.resume = o.resume;
+  req.mesh_format = o.mesh_format;
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  StderrProgress shown(terminal);
+  Progress& progress = (terminal || o.progress) ? static_cast<Progress&>(shown) : null_progress();
+  const RunSummary s = run_design(req, progress);
+  std::printf("%s: %zu cells, %zu springs, delta %.4g, E = %.10g (%zu outside), %.1f s\n",
+              s.design.c_str(), s.cells, s.springs, s.delta, s.energy, s.cells_outside,
+              s.runtime_seconds);
+  for (const auto& [k, v] : s.contraction) std::printf("  contraction %s: %.4f\n", k.c_str(), v);
+  std::printf(
+      "  scores: alignment %.4f, aligned fraction %.4f, uniformity %.4f, tether "
+      "misalignment %.4f, score %.4f\n",
+      s.scores.alignment, s.scores.aligned_fraction, s.scores.uniformity,
+      s.scores.tether_misalignment, s.scores.score);
+  std::printf("  written to %s\n", s.out_dir.string().c_str());
+  return 0;
+}
+
+}  // namespace condor::cli
