@@ -3,11 +3,11 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cli/version.h @O
 
 add_executable(condor
   main.cpp
+  command_calibrate.cpp
   command_check.cpp
   command_delta.cpp
   command_pending.cpp
-  command_run.cpp
-  command_voxelize.cpp
+  command_rank.cpp
 )
 target_include_directories(condor PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(condor PRIVATE condor::designs condor::geometry condor::core CLI11::CLI11

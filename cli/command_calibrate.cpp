@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) {
+extern "C" void condor_calibrate_on_sigint(int) {
   g_interrupted = true;
   std::signal(SIGINT, SIG_DFL);
 }
@@ -84,7 +84,7 @@ int run_calibrate(const CalibrateOptions& o) {
   options.cache_dir = cache_dir(out);
   InterruptProgress progress;
   g_interrupted = false;
-  const auto previous = std::signal(SIGINT, on_sigint);
+  const auto previous = std::signal(SIGINT, condor_calibrate_on_sigint);
   ContractionCurve curve;
   try {
     if (show)

@@ -12,11 +12,11 @@ int not_yet(const char* name) {
 }
 }  // namespace
 
-int run_rank(const RankOptions&) {
-  return not_yet("rank");
+int run_run(const RunOptions&) {
+  return not_yet("run");
 }
-int run_calibrate(const CalibrateOptions&) {
-  return not_yet("calibrate");
+int run_voxelize(const VoxelizeOptions&) {
+  return not_yet("voxelize");
 }
 
 }  // namespace condor::cli

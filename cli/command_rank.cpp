@@ -18,7 +18,7 @@ namespace condor::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) {
+extern "C" void condor_rank_on_sigint(int) {
   g_interrupted = true;
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
 }
@@ -80,7 +80,7 @@ int run_rank(const RankOptions& o) {
   };
   InterruptProgress progress;
   g_interrupted = false;
-  const auto previous = std::signal(SIGINT, on_sigint);
+  const auto previous = std::signal(SIGINT, condor_rank_on_sigint);
   RankResult result;
   std::vector<int> lost_ranks;  // MPI ranks that stopped answering (CONDOR_RUN_TIMEOUT)
   try {
