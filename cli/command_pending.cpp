@@ -6,17 +6,10 @@
 
 namespace condor::cli {
 namespace {
-int not_yet(const char* name) {
+[[maybe_unused]] int not_yet(const char* name) {
   std::cerr << "condor " << name << ": not available in this build of condor yet\n";
   return 1;
 }
 }  // namespace
-
-int run_run(const RunOptions&) {
-  return not_yet("run");
-}
-int run_voxelize(const VoxelizeOptions&) {
-  return not_yet("voxelize");
-}
 
 }  // namespace condor::cli
