@@ -145,8 +145,9 @@ class Poller {
     return flag != 0;
   }
   void nap() {
-    // 0.1 ms, growing to 20 ms while nothing happens.
-    const int us = std::min(20000, 100 << std::min(idle_, 8));
+    // 20 µs, growing to 1 ms while nothing happens: a hand-over costs at most about 1 ms, and
+    // an idle rank's MPI_Iprobe every millisecond costs well under 1% of a core.
+    const int us = std::min(1000, 20 << std::min(idle_, 6));
     ++idle_;
     std::this_thread::sleep_for(std::chrono::microseconds(us));
   }
