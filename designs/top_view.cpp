@@ -152,7 +152,7 @@ template <class ColourAt>
 void draw_legend(RasterImage& img, const std::string& heading,
                  const std::vector<std::string>& labels, ColourAt colour_at) {
   const int x = img.width - kLegend + 24;
-  const int top = kMargin + kTitle + 24, height = std::min(256, img.height - top - kBottom);
+  const int top = kMargin + kTitle + 40, height = std::min(256, img.height - top - kBottom);
   if (height < 20) return;
   draw_text(img, x - 8, kMargin + kTitle, heading, kTextScale, kBlack);
   for (int i = 0; i < height; ++i) {

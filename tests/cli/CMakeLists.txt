@@ -1,1 +1,39 @@
-# GoogleTest suite of condor::cli (tests/cli/*_test.cpp).
+# Integration tests: the real `condor` binary on every sample design (share/designs) at a coarse
+# lattice spacing (--l0), checked by independent readers (python3 + meshio; tests/cli/*.py).
+# Debian's python3-meshio lives in /usr/bin/python3's dist-packages: prefer that interpreter.
+find_program(CONDOR_PYTHON3 NAMES python3 HINTS /usr/bin NO_CACHE)
+set(meshio_ok FALSE)
+if(CONDOR_PYTHON3)
+  execute_process(COMMAND ${CONDOR_PYTHON3} -c "import meshio, numpy"
+                  RESULT_VARIABLE meshio_status OUTPUT_QUIET ERROR_QUIET)
+  if(meshio_status EQUAL 0)
+    set(meshio_ok TRUE)
+  endif()
+endif()
+if(NOT meshio_ok)
+  message(WARNING "python3 with meshio and numpy not found (apt-get install python3-meshio): "
+                  "the condor run integration tests are not registered")
+  return()
+endif()
+
+set(samples ${PROJECT_SOURCE_DIR}/share/designs)
+# design : l0 (µm) giving a few thousand cells, so that each run takes seconds.
+set(cli_runs
+  well-96:300 well-24:1000 pillar:400 pillar-inward:400 pillar-tabs:400 pillar-single:400
+  i-shape:400 i-shape-inward:400 i-shape-narrow-clamps:400)
+foreach(entry IN LISTS cli_runs)
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 design)
+  list(GET parts 1 l0)
+  add_test(NAME cli_run_${design}
+           COMMAND ${CONDOR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py $<TARGET_FILE:condor>
+                   ${samples}/${design}/${design}.toml ${l0}
+                   ${CMAKE_CURRENT_BINARY_DIR}/work/${design})
+  set_tests_properties(cli_run_${design} PROPERTIES TIMEOUT 600 LABELS integration)
+endforeach()
+
+add_test(NAME cli_run_bad_designs
+         COMMAND ${CONDOR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_designs.py
+                 $<TARGET_FILE:condor> ${samples}/well-96/cavity.stl 400
+                 ${CMAKE_CURRENT_BINARY_DIR}/work/bad-designs)
+set_tests_properties(cli_run_bad_designs PROPERTIES TIMEOUT 600 LABELS integration)

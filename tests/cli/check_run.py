@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Integration test of `condor run` on one sample design at a coarse spacing:
+
+  1. the run succeeds and writes summary.json, cells.vtu, tissue.stl, orientation.png, tension.png;
+  2. summary.json has every SPEC §3 key; meshio reads cells.vtu; the energy recomputed from its
+     fields equals summary.json's energy to 1e-9 relative;
+  3. the PNGs decode and the tissue mesh is closed;
+  4. `--resume cells.vtu` runs and its outputs pass the same checks.
+
+usage: check_run.py CONDOR DESIGN.toml L0_UM WORKDIR
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import condor_outputs as co  # noqa: E402
+
+
+def run(cmd):
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        raise co.CheckFailed(f"{' '.join(cmd)} exited {p.returncode}\nstdout: {p.stdout}\nstderr: {p.stderr}")
+    return p
+
+
+def check_outputs(out):
+    for name in ("summary.json", "cells.vtu", "tissue.stl", "orientation.png", "tension.png"):
+        co.require(os.path.isfile(os.path.join(out, name)), f"{out}: {name} missing")
+    leftovers = [n for n in os.listdir(out) if ".tmp" in n]
+    co.require(not leftovers, f"{out}: temporary files left: {leftovers}")
+    s = co.read_summary(os.path.join(out, "summary.json"))
+    elastic, outside, points, springs = co.vtu_energy(os.path.join(out, "cells.vtu"))
+    co.require(points == s["cells"], f"cells.vtu has {points} points, summary says {s['cells']} cells")
+    co.require(springs == s["springs"], f"cells.vtu has {springs} lines, summary says {s['springs']}")
+    co.require(outside == s["cells_outside"], f"cells.vtu has {outside} outside, summary {s['cells_outside']}")
+    energy = elastic + s["penalty_energy_per_cell"] * outside
+    rel = abs(energy - s["energy"]) / max(abs(s["energy"]), 1e-300)
+    co.require(rel <= 1e-9, f"energy from cells.vtu {energy!r} != summary {s['energy']!r} (rel {rel:.3g})")
+    for png in ("orientation.png", "tension.png"):
+        co.check_png(os.path.join(out, png))
+    tris = co.check_closed_stl(os.path.join(out, "tissue.stl"))
+    for k in co.SCORE_KEYS:
+        v = s["scores"][k]
+        co.require(v == v and -0.5 - 1e-12 <= v <= 1.0 + 1e-12, f"scores.{k} = {v} out of range")
+    print(f"{out}: {s['cells']} cells, E = {s['energy']:.10g} (recomputed rel. diff {rel:.2g}), "
+          f"{tris} triangles, score {s['scores']['score']:.4f}, {s['runtime_seconds']:.2f} s")
+    return s
+
+
+def main():
+    condor, design, l0, work = sys.argv[1:5]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    out = os.path.join(work, "run")
+    run([condor, "run", design, "--l0", l0, "--out", out, "--seed", "3"])
+    first = check_outputs(out)
+    resumed = os.path.join(work, "resumed")
+    run([condor, "run", design, "--l0", l0, "--out", resumed, "--seed", "3",
+         "--resume", os.path.join(out, "cells.vtu")])
+    second = check_outputs(resumed)
+    co.require(second["cells"] == first["cells"], "resumed run has another lattice")
+    print(f"resume: E {first['energy']:.10g} -> {second['energy']:.10g}")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except co.CheckFailed as e:
+        print(f"FAIL: {e}", file=sys.stderr)
+        sys.exit(1)
