@@ -10,6 +10,7 @@ add_executable(condor
   command_rank.cpp
   command_run.cpp
   command_voxelize.cpp
+  mpi_environment.cpp
 )
 target_include_directories(condor PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(condor PRIVATE condor::designs condor::geometry condor::core CLI11::CLI11

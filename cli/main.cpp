@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/mpi_environment.h"
 #include "cli/version.h"
 #include "core/error.h"
 
@@ -24,6 +25,8 @@ std::string one_line(std::string s) {
 
 int main(int argc, char** argv) {
   using namespace condor::cli;
+  // Under mpirun: MPI for the distributed `condor rank`; finalised when main returns.
+  MpiEnvironment mpi(argc, argv);
   CLI::App app{
       "condor: predict the shape, cell alignment and tension of cell-laden gels cast into a mold "
       "(CONDOR model), and rank mold and tether designs.",
