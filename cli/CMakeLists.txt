@@ -6,7 +6,6 @@ add_executable(condor
   command_calibrate.cpp
   command_check.cpp
   command_delta.cpp
-  command_pending.cpp
   command_rank.cpp
   command_run.cpp
   command_voxelize.cpp
