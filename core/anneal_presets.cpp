@@ -45,9 +45,15 @@ AnnealPreset make_paper() {
   a.proposal = Proposal::cauchy;
   a.range_mode = RangeMode::variable;
   a.group_moves_per_cell = 0.01;
+  // The paper's Lorentzian proposals, read with the range kept below l0: each component of a
+  // position change is at most l0 / 4 (a cell moves < l0 / 2, so it cannot pass a neighbour in
+  // one trial). Unbounded, their tails tangle the lattice: at Delta = 0 an unbounded run ends at
+  // ~6e2 per cell with springs strained by 50-65% instead of E = 0 (docs/annealing.md).
+  a.max_position_step = 0.25;
   AnnealRun b = a;
   b.schedule = {ScheduleKind::fast, 1200, 1e-5};
   b.proposal = Proposal::step;
+  b.max_position_step = 0.0;  // a step proposal is bounded by range / 2 <= l0 / 2 already
   b.range_mode = RangeMode::fixed;
   b.stop_acceptance = 0.01;
   AnnealRun c = a;
@@ -55,6 +61,7 @@ AnnealPreset make_paper() {
   AnnealRun d = b;
   d.schedule.sweeps = 400;
   d.proposal = Proposal::cauchy;
+  d.max_position_step = 0.25;
   d.range_mode = RangeMode::variable;
   p.runs = {a, b, c, d};
   p.relax = false;
@@ -70,6 +77,7 @@ AnnealPreset make_thorough() {
   AnnealRun r;
   r.schedule = {ScheduleKind::exponential, 1500, 1e-5};
   r.proposal = Proposal::cauchy;
+  r.max_position_step = 0.25;  // bounded Lorentzian: unbounded, it tangles (see make_paper)
   r.range_mode = RangeMode::variable;
   r.trials = {1, 2, 1};
   r.group_moves_per_cell = 0.01;
@@ -128,6 +136,12 @@ void validate_preset(const AnnealPreset& p) {
     if (r.trials[0] < 0 || r.trials[1] < 0 || r.trials[2] < 0 ||
         r.trials[0] + r.trials[1] + r.trials[2] == 0) {
       throw InvalidInput(label + ": needs at least one trial per cell visit");
+    }
+    if (!(r.max_position_step == 0.0 || r.max_position_step >= 0.25)) {
+      std::ostringstream os;
+      os << label << ": max_position_step = " << r.max_position_step
+         << ": must be 0 (unbounded) or >= 0.25 (× l0)";
+      throw InvalidInput(os.str());
     }
     if (!(r.group_moves_per_cell >= 0.0 && r.group_moves_per_cell <= 1.0)) {
       throw InvalidInput(label + ": group_moves_per_cell must be in [0, 1]");

@@ -27,11 +27,14 @@ struct AnnealRun {
   double group_moves_per_cell = 0.0;       ///< rigid group translations per cell and sweep
   double initial_position_range = 0.1;     ///< × l0
   double initial_orientation_range = 0.5;  ///< rad
-  double initial_acceptance = 0.8;         ///< eta_0 is raised until this acceptance
-  double target_acceptance = 0.4;          ///< variable range: acceptance kept near this
-  double stop_position_range = 1e-4;       ///< variable range: × l0
-  double stop_orientation_range = 1e-4;    ///< variable range: rad
-  double stop_acceptance = 0.02;           ///< fixed range
+  /// Largest position change per component and trial, × l0; 0 = unbounded. Must be 0 or
+  /// >= 1/4 (ranges are clamped to l0). Keeps Cauchy tails from tangling the lattice.
+  double max_position_step = 0.0;
+  double initial_acceptance = 0.8;       ///< eta_0 is raised until this acceptance
+  double target_acceptance = 0.4;        ///< variable range: acceptance kept near this
+  double stop_position_range = 1e-4;     ///< variable range: × l0
+  double stop_orientation_range = 1e-4;  ///< variable range: rad
+  double stop_acceptance = 0.02;         ///< fixed range
 };
 
 struct AnnealPreset {

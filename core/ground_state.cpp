@@ -83,6 +83,7 @@ struct Driver {
     p.position_range = ck.position_range;
     p.orientation_range = ck.orientation_range;
     p.proposal = r.proposal;
+    p.max_position_step = r.max_position_step * model.lattice.l0;
     p.three_scales = r.three_scales;
     p.trials = r.trials;
     p.seed = run_seed(options.seed, ck.run);

@@ -52,9 +52,21 @@ inline double pick_scale(Rng& rng, bool three_scales) {
   return k == 0 ? 1.0 : (k == 1 ? 0.1 : 0.01);
 }
 
-inline Vec3 position_step(Rng& rng, Proposal p, double range) {
-  const double a = variate(rng, p), b = variate(rng, p), c = variate(rng, p);
-  return range * Vec3(a, b, c);
+// One component of a position change, redrawn while beyond `cap` (0 = no cap). The loop ends
+// fast: check_params requires cap >= range / 4, so a draw is within the cap with probability
+// >= (2 / pi) atan(1 / 4) = 0.16 (Cauchy) or >= 1/2 (step).
+inline double position_component(Rng& rng, Proposal p, double range, double cap) {
+  for (;;) {
+    const double d = range * variate(rng, p);
+    if (!(cap > 0.0) || std::abs(d) <= cap) return d;
+  }
+}
+
+inline Vec3 position_step(Rng& rng, Proposal p, double range, double cap) {
+  const double a = position_component(rng, p, range, cap);
+  const double b = position_component(rng, p, range, cap);
+  const double c = position_component(rng, p, range, cap);
+  return Vec3(a, b, c);
 }
 
 // s' = normalise(s + a w), a the angular variate times the range and w uniform in the unit ball:
@@ -204,7 +216,8 @@ struct Kernel {
 
     for (int t = 0; t < n_pos; ++t) {
       const double scale = pick_scale(rng, p.three_scales);
-      const Vec3 x_new = x + position_step(rng, p.proposal, scale * p.position_range);
+      const Vec3 x_new =
+          x + position_step(rng, p.proposal, scale * p.position_range, p.max_position_step);
       const double pen_new = pen(x_new);
       fill_cache(nb, x_new, *tmp);
       const double e_new = energy_from_cache(nb, *tmp, s, pen_new);
@@ -230,7 +243,8 @@ struct Kernel {
     }
     for (int t = 0; t < n_both; ++t) {
       const double scale = pick_scale(rng, p.three_scales);
-      const Vec3 x_new = x + position_step(rng, p.proposal, scale * p.position_range);
+      const Vec3 x_new =
+          x + position_step(rng, p.proposal, scale * p.position_range, p.max_position_step);
       const Vec3 s_new = orientation_step(rng, p.proposal, scale * p.orientation_range, s);
       const double pen_new = pen(x_new);
       fill_cache(nb, x_new, *tmp);
@@ -261,6 +275,13 @@ void check_params(const SweepParams& p) {
   if (!(p.position_range >= 0.0) || !(p.orientation_range >= 0.0)) {
     throw InvalidInput("anneal ranges must be >= 0 (position " + std::to_string(p.position_range) +
                        " µm, orientation " + std::to_string(p.orientation_range) + " rad)");
+  }
+  // A cap below range / 4 would make the redraw loop of position_component slow.
+  if (!(p.max_position_step >= 0.0) ||
+      (p.max_position_step > 0.0 && !(p.max_position_step >= 0.25 * p.position_range))) {
+    throw InvalidInput("anneal max_position_step = " + std::to_string(p.max_position_step) +
+                       " µm: must be 0 (unbounded) or >= position_range / 4 (" +
+                       std::to_string(p.position_range) + " / 4)");
   }
   for (int t : p.trials) {
     if (t < 0) throw InvalidInput("anneal trials per cell must be >= 0, got " + std::to_string(t));
@@ -367,7 +388,8 @@ SweepStats group_sweep(const AnnealPlan& plan, State& state, const SweepParams& 
     }
     if (any_fixed) continue;
     const double scale = pick_scale(rng, params.three_scales);
-    const Vec3 d = position_step(rng, params.proposal, scale * params.position_range);
+    const Vec3 d = position_step(rng, params.proposal, scale * params.position_range,
+                                 params.max_position_step);
     auto in_group = [&](Index j) {
       for (int q = 0; q < count; ++q)
         if (members[std::size_t(q)] == j) return true;
@@ -431,7 +453,8 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
     const Vec3 s_new = orientation_step(rng, params.proposal, scale * params.orientation_range, s);
     out.push_back(energy_from_cache(nb, cur, s_new, pen_x) - e);
     if (L.fixed[std::size_t(c)]) continue;
-    const Vec3 x_new = x + position_step(rng, params.proposal, scale * params.position_range);
+    const Vec3 x_new = x + position_step(rng, params.proposal, scale * params.position_range,
+                                         params.max_position_step);
     fill_cache(nb, x_new, tmp);
     const double pen_new = kernel.pen(x_new);
     out.push_back(energy_from_cache(nb, tmp, s, pen_new) - e);

@@ -40,6 +40,10 @@ struct SweepParams {
   double position_range = 10.0;    ///< r of position moves, µm, per Cartesian component
   double orientation_range = 0.5;  ///< r of orientation moves, rad
   Proposal proposal = Proposal::cauchy;
+  /// Largest position change per Cartesian component, µm; 0 = unbounded. A draw beyond it is
+  /// redrawn (a truncated, still symmetric proposal, so Metropolis keeps detailed balance).
+  /// Bounds the Lorentzian tails that let a cell jump past its neighbours (docs/annealing.md).
+  double max_position_step = 0.0;
   /// Each trial draws its range from {r, r/10, r/100} with equal probability (the paper's
   /// additional updates with Delta theta / 10 and / 100).
   bool three_scales = true;
@@ -77,9 +81,9 @@ SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params
 
 /// Group moves (the paper's updates "for groups of cells"): `groups` rigid translations of a cell
 /// and its nearest neighbours (13 cells, none fixed), by a proposal of range
-/// params.position_range. Springs inside the group keep their length and angles, so dE is the
-/// change of the springs that cross the group's border plus the penalty. Serial, with the stream
-/// (seed, sweep, group).
+/// params.position_range, bounded by params.max_position_step. Springs inside the group keep their
+/// length and angles, so dE is the change of the springs that cross the group's border plus the
+/// penalty. Serial, with the stream (seed, sweep, group).
 SweepStats group_sweep(const AnnealPlan& plan, State& state, const SweepParams& params,
                        std::size_t groups);
 

@@ -18,11 +18,11 @@
 namespace condor {
 namespace {
 
-// The pillar mold, its box scaled in x and y by `scale` (cells grow as scale^2); at scale 1 it
-// holds 59,6xx cells, the paper's run had 59,891.
+// The pillar mold, its box scaled in x and y by `scale` (cells grow as scale^2); at scale 1
+// (10000 x 5000 x 850 µm) it holds 60,991 cells, the paper's run had 59,891.
 PillarBox pillar_mold(double scale) {
   PillarBox s;
-  s.height = 900.0;
+  s.height = 850.0;
   s.length *= scale;
   s.width *= scale;
   s.pillar_x *= scale;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <utility>
@@ -73,20 +75,48 @@ class GroundState : public ::testing::Test {
   Model model;
 };
 
-TEST(GroundStateFree, ZeroDeltaAnnealsBackToZeroEnergy) {
+// The longest spring of a state, relative to its rest length l0_ij, over all springs: at
+// Delta = 0 a lattice that has untangled has every spring at its rest length, one that is
+// tangled (a cell jumped past a neighbour) has springs stretched or squeezed by tens of percent.
+double worst_spring_strain(const Model& m, const State& s) {
+  const Lattice& L = m.lattice;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < L.springs(); ++k) {
+    const double len = (s.positions.row(L.spring_j[k]) - s.positions.row(L.spring_i[k])).norm();
+    worst = std::max(worst, std::abs(len / L.rest_length(L.kind[k]) - 1.0));
+  }
+  return worst;
+}
+
+class EveryPreset : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryPreset, ZeroDeltaReturnsAnUntangledLatticeAtZeroEnergy) {
   // At Delta = 0 the cast lattice is a ground state with E = 0 (every spring at rest length, for
-  // any orientation). The anneal heats it and FIRE brings it back: what is left is the energy of
-  // the force tolerance 1e-5 kappa l0 = 1e-3, i.e. ~F^2 / kappa ~ 1e-6 per cell; allow 1e-4 per
-  // cell against the ~1e2 per cell of a lattice strained by 1%.
+  // any orientation). Each preset heats it and must bring it back. Presets that end with FIRE
+  // (tolerance <= 1e-5 kappa l0 = 1e-3 at l0 = 100) leave ~F^2 / kappa ~ 1e-6 per cell; `paper`
+  // is pure Monte Carlo and ends thermal, at E ~ (3/2) eta_final per cell. The bounds
+  // (1e-4 and 1e-2 per cell; strain 1e-3 and 1e-2) sit far below a tangled lattice (a cell past
+  // its neighbour: strains of 10-50%, ~1e2-1e3 per cell; the unbounded-Cauchy `thorough` of the
+  // first version ended at 6e4 on this box).
   const auto region = testing::small_box(100.0, 3, 3, 3);
   const Model m = make_model(region, testing::params(100.0, 0.0));
   GroundStateOptions opt;
+  opt.preset = GetParam();
   const GroundStateResult r = find_ground_state(m, cast_state(m.lattice, 1), opt);
-  EXPECT_LT(r.energy.total(), 1e-4 * double(m.lattice.cells()));
+  const bool relaxed = anneal_preset(GetParam()).relax;
+  const double per_cell = r.energy.total() / double(m.lattice.cells());
+  const double strain = worst_spring_strain(m, r.state);
+  std::printf("[ preset %s: E = %.3g per cell, worst strain %.3g ]\n", GetParam().c_str(), per_cell,
+              strain);
+  EXPECT_LT(per_cell, relaxed ? 1e-4 : 1e-2);
+  EXPECT_LT(strain, relaxed ? 1e-3 : 1e-2);
   EXPECT_EQ(r.energy.cells_outside, 0u);
   EXPECT_GT(r.trial_moves, 100u * m.lattice.cells());
-  EXPECT_EQ(r.preset, "fast");
+  EXPECT_EQ(r.preset, GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(Presets, EveryPreset, ::testing::ValuesIn(preset_names()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 TEST_F(GroundState, BeatsASinglePlainAnneal) {
   // A plain anneal: the paper's Metropolis sweeps alone, exponential schedule from the same

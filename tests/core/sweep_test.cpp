@@ -7,6 +7,7 @@
 
 #include "core/analytic_region.h"
 #include "core/energy.h"
+#include "core/error.h"
 #include "core/rng.h"
 
 #include "test_shapes.h"
@@ -147,6 +148,30 @@ TEST_F(SweepOnPillarBox, TrialCountsFollowTheParameters) {
   EXPECT_EQ(st.trials[kMoveOrientation], 3 * movable + 4 * (n - movable));
   EXPECT_GT(st.acceptance(), 0.0);
   EXPECT_LT(st.acceptance(), 1.0);
+}
+
+TEST_F(SweepOnPillarBox, BoundedCauchyProposalsNeverStepBeyondTheCap) {
+  // Hot (every trial accepted) Cauchy sweep at range 40 µm with a 12 µm cap, one position trial
+  // per cell: no component may change by more than the cap, and the unbounded tail must be there
+  // without it (P(|d| > 12) = 1 - (2 / pi) atan(0.3) = 0.81 per component at the full range).
+  const AnnealPlan plan = make_anneal_plan(model);
+  const State start = cast_state(model.lattice, 2);
+  SweepParams p;
+  p.eta = 1e300;
+  p.proposal = Proposal::cauchy;
+  p.position_range = 40.0;
+  p.trials = {1, 0, 0};
+  p.max_position_step = 12.0;
+  State capped = start, free = start;
+  sweep(plan, capped, p);
+  p.max_position_step = 0.0;
+  sweep(plan, free, p);
+  const double cap_seen = (capped.positions - start.positions).cwiseAbs().maxCoeff();
+  EXPECT_LE(cap_seen, 12.0);
+  EXPECT_GT(cap_seen, 6.0);
+  EXPECT_GT((free.positions - start.positions).cwiseAbs().maxCoeff(), 100.0);
+  p.max_position_step = 9.0;  // below range / 4: the redraw loop could be slow
+  EXPECT_THROW(sweep(plan, capped, p), InvalidInput);
 }
 
 TEST_F(SweepOnPillarBox, BitIdenticalForOneAndTwoThreads) {
