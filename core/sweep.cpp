@@ -14,7 +14,10 @@
 namespace condor {
 namespace {
 
-constexpr int kSlots = kMaxNeighbours;
+constexpr int kSlots = kMaxNeighbours;  // stride of the lattice's neighbour table
+// Slots of a gathered neighbourhood: 18 springs padded to 20 (empty slots have k = 0 and add an
+// exact 0), so the per-spring loops are whole AVX2 vectors (5 x 4) or SSE2 pairs, no remainder.
+constexpr int kPadded = 20;
 constexpr double kTinyLength = 1e-300;  // µm; far below any length a state can have
 // Salts that separate the random streams of the sweep kernel, group moves and samples.
 constexpr std::uint64_t kGroupSalt = 0x67726f75702d6d76ULL;
@@ -90,11 +93,11 @@ inline Vec3 orientation_step(Rng& rng, Proposal p, double range, const Vec3& s) 
 // A cell's springs, gathered into flat arrays once per visit so that its trials run on
 // contiguous data. Empty slots have k = 0 and contribute exactly 0.
 struct Neighbourhood {
-  alignas(64) double x[kSlots], y[kSlots], z[kSlots];
-  alignas(64) double sx[kSlots], sy[kSlots], sz[kSlots];
-  alignas(64) double l0[kSlots];
-  alignas(64) double half_k[kSlots];    // kappa_ij / 2
-  alignas(64) double half_l0d[kSlots];  // l0_ij Delta_ij / 2
+  alignas(64) double x[kPadded], y[kPadded], z[kPadded];
+  alignas(64) double sx[kPadded], sy[kPadded], sz[kPadded];
+  alignas(64) double l0[kPadded];
+  alignas(64) double half_k[kPadded];    // kappa_ij / 2
+  alignas(64) double half_l0d[kPadded];  // l0_ij Delta_ij / 2
 };
 
 // What does not depend on the cell's own orientation, for its current position. With
@@ -102,8 +105,8 @@ struct Neighbourhood {
 //   r = |l| - l_u = (|l| - l0 + l0 Delta/2 (2 - c_j^2)) - (l0 Delta / 2) c_i^2 = a - b c_i^2,
 // so an orientation-only trial costs a dot product per spring and no sqrt.
 struct SpringCache {
-  alignas(64) double hx[kSlots], hy[kSlots], hz[kSlots];  // l^
-  alignas(64) double a[kSlots];
+  alignas(64) double hx[kPadded], hy[kPadded], hz[kPadded];  // l^
+  alignas(64) double a[kPadded];
 };
 
 struct Constants {
@@ -115,7 +118,8 @@ Constants constants_of(const Lattice& L) {
           L.rest_length(SpringKind::nearest), L.rest_length(SpringKind::next_nearest)};
 }
 
-void gather(const Lattice& L, const Constants& kc, const State& st, Index c, Neighbourhood& nb) {
+[[gnu::always_inline]] inline void gather(const Lattice& L, const Constants& kc, const State& st,
+                                          Index c, Neighbourhood& nb) {
   const std::size_t base = std::size_t(c) * kSlots;
   const int count = L.neighbour_count[std::size_t(c)];
   const double* P = st.positions.data();
@@ -135,7 +139,7 @@ void gather(const Lattice& L, const Constants& kc, const State& st, Index c, Nei
     nb.half_l0d[n] = 0.5 * nb.l0[n] * L.delta[sp];
   }
   const double* xc = P + 3 * std::size_t(c);
-  for (int n = count; n < kSlots; ++n) {
+  for (int n = count; n < kPadded; ++n) {
     nb.x[n] = xc[0] + kc.l_nn;
     nb.y[n] = xc[1];
     nb.z[n] = xc[2];
@@ -150,13 +154,14 @@ void gather(const Lattice& L, const Constants& kc, const State& st, Index c, Nei
 
 // Local energy from the cache for the cell's orientation q: the penalty `start` plus the springs.
 // Equal to cell_energy_at (core/energy.h) to rounding (~1e-16 relative per spring).
-inline double energy_from_cache(const Neighbourhood& __restrict nb,
-                                const SpringCache& __restrict sc, const Vec3& q, double start) {
+[[gnu::always_inline]] inline double energy_from_cache(const Neighbourhood& __restrict nb,
+                                                       const SpringCache& __restrict sc,
+                                                       const Vec3& q, double start) {
   const double qx = q.x(), qy = q.y(), qz = q.z();
   // Two partial sums (even and odd slots) so the loop vectorises; the order is fixed, so the
   // result does not depend on anything but the inputs.
   double s0 = 0.0, s1 = 0.0;
-  for (int n = 0; n < kSlots; n += 2) {
+  for (int n = 0; n < kPadded; n += 2) {
     const double c0 = sc.hx[n] * qx + sc.hy[n] * qy + sc.hz[n] * qz;
     const double c1 = sc.hx[n + 1] * qx + sc.hy[n + 1] * qy + sc.hz[n + 1] * qz;
     const double r0 = sc.a[n] - nb.half_l0d[n] * (c0 * c0);
@@ -167,10 +172,10 @@ inline double energy_from_cache(const Neighbourhood& __restrict nb,
   return start + (s0 + s1);
 }
 
-inline void fill_cache(const Neighbourhood& __restrict nb, const Vec3& x,
-                       SpringCache& __restrict sc) {
+[[gnu::always_inline]] inline void fill_cache(const Neighbourhood& __restrict nb, const Vec3& x,
+                                              SpringCache& __restrict sc) {
   const double px = x.x(), py = x.y(), pz = x.z();
-  for (int n = 0; n < kSlots; ++n) {
+  for (int n = 0; n < kPadded; ++n) {
     const double lx = nb.x[n] - px, ly = nb.y[n] - py, lz = nb.z[n] - pz;
     const double len = std::sqrt(lx * lx + ly * ly + lz * lz);
     // Branch-free 1/|l| (so the loop vectorises): for any |l| above 1e-284 µm adding 1e-300 is
@@ -194,8 +199,9 @@ struct Kernel {
 
   double pen(const Vec3& x) const { return mask.inside(x) ? 0.0 : penalty; }
 
-  // Visit one cell: its trials in the fixed order position, orientation, both.
-  void visit(State& st, Index c, SweepStats& stats) const {
+  // Visit one cell: its trials in the fixed order position, orientation, both. Always inlined,
+  // so that each clone of visit_cells compiles it for its own instruction set.
+  [[gnu::always_inline]] inline void visit(State& st, Index c, SweepStats& stats) const {
     Neighbourhood nb;
     SpringCache cache_a, cache_b;
     SpringCache* cur = &cache_a;
@@ -267,6 +273,19 @@ struct Kernel {
     sp[2] = s.z();
   }
 };
+
+// The kernel for a run of cells, cloned for AVX2 (4 doubles per vector) and for baseline x86-64
+// (SSE2), the clone picked once at load time from the CPU (GCC/Clang function multiversioning),
+// so a portable build still uses AVX2 where it exists. Neither clone enables FMA, so no
+// multiply-add is contracted, and vectorisation never reorders a sum (no -ffast-math): both
+// clones round every operation identically and the results are bit-identical across machines.
+#if defined(__x86_64__) && !defined(__AVX2__)
+[[gnu::target_clones("avx2", "default")]]
+#endif
+void visit_cells(const Kernel& kernel, State& st, const Index* cells, std::size_t count,
+                 SweepStats& stats) {
+  for (std::size_t i = 0; i < count; ++i) kernel.visit(st, cells[i], stats);
+}
 
 void check_params(const SweepParams& p) {
   if (!(p.eta > 0.0) || !std::isfinite(p.eta)) {
@@ -349,7 +368,7 @@ SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params
     total += tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, cells.size(), 256), SweepStats{},
         [&](const tbb::blocked_range<std::size_t>& r, SweepStats s) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) kernel.visit(state, cells[i], s);
+          visit_cells(kernel, state, cells.data() + r.begin(), r.size(), s);
           return s;
         },
         [](SweepStats a, const SweepStats& b) { return a += b; });
