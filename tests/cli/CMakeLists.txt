@@ -11,9 +11,10 @@ if(CONDOR_PYTHON3)
   endif()
 endif()
 if(NOT meshio_ok)
-  message(WARNING "python3 with meshio and numpy not found (apt-get install python3-meshio): "
-                  "the condor run integration tests are not registered")
-  return()
+  # A missing reader must not silently drop the integration tests.
+  message(FATAL_ERROR "the integration tests need python3 with meshio and numpy: "
+                      "apt-get install python3-meshio python3-numpy (or scripts/install-deps.sh), "
+                      "or configure with -DCONDOR_BUILD_TESTS=OFF")
 endif()
 
 set(samples ${PROJECT_SOURCE_DIR}/share/designs)
