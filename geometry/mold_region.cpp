@@ -193,7 +193,8 @@ void MoldRegion::write_vdb(const std::filesystem::path& dir) const {
   openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(impl_->voxel);
   xf->postTranslate(openvdb::Vec3d(impl_->offset.x(), impl_->offset.y(), impl_->offset.z()));
   auto write = [&](const Grid::Ptr& g, const char* name) {
-    Grid::Ptr out = g ? g->deepCopy() : openvdb::createLevelSet<Grid>(impl_->voxel, kHalfWidth);
+    Grid::Ptr out =
+        g ? g->deepCopy() : openvdb::createLevelSet<Grid>(impl_->voxel, double(kHalfWidth));
     out->setTransform(xf->copy());
     out->setName(name);
     out->insertMeta("length_unit", openvdb::StringMetadata("um"));

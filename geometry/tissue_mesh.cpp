@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
 #include <vector>
@@ -52,7 +53,7 @@ double median_neighbour_distance(const Points& p, double l0) {
   for (Eigen::Index i = 0; i < n; i += stride) {
     const Vec3 x = p.row(i).transpose();
     const Eigen::Vector3d f = ((x - lo) / cell).array().floor();
-    double best = INFINITY;
+    double best = std::numeric_limits<double>::infinity();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -102,7 +103,7 @@ TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurf
   openvdb::initialize();
   const Vec3 offset = (0.5 * (lo + hi) / voxel).array().round() * voxel;
   const ParticleList particles(positions, offset);
-  auto grid = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0f);
+  auto grid = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0);
   openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
   raster.setRmin(1.0);
   raster.rasterizeSpheres(particles, radius);
@@ -126,8 +127,8 @@ TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurf
   for (const auto& t : triangles) mesh.faces.row(f++) << int(t[0]), int(t[1]), int(t[2]);
   for (const auto& q : quads) {
     // Split along the shorter diagonal: better-shaped triangles.
-    const double d02 = (points[q[0]] - points[q[2]]).lengthSqr();
-    const double d13 = (points[q[1]] - points[q[3]]).lengthSqr();
+    const double d02 = double((points[q[0]] - points[q[2]]).lengthSqr());
+    const double d13 = double((points[q[1]] - points[q[3]]).lengthSqr());
     if (d02 <= d13) {
       mesh.faces.row(f++) << int(q[0]), int(q[1]), int(q[2]);
       mesh.faces.row(f++) << int(q[0]), int(q[2]), int(q[3]);

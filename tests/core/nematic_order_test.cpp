@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -56,7 +57,8 @@ TEST(NematicOrder, SubsetsSelectCells) {
 TEST(NematicOrder, BadAxisOrEmptySetIsRefused) {
   const Points s = repeated(Vec3::UnitX(), 3);
   EXPECT_THROW(axial_order(s, {}, Vec3::Zero()), InvalidInput);
-  EXPECT_THROW(axial_order(s, {}, Vec3(NAN, 0, 0)), InvalidInput);
+  EXPECT_THROW(axial_order(s, {}, Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0)),
+               InvalidInput);
   EXPECT_THROW(nematic_order(Points(0, 3)), InvalidInput);
 }
 

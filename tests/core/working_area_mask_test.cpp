@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/analytic_region.h"
@@ -22,7 +23,7 @@ TEST(WorkingAreaMask, VolumeOfASampledCylinderConvergesWithTheVoxel) {
   EXPECT_FALSE(m.inside(Vec3(990, 990, 100)));
   EXPECT_FALSE(m.inside(Vec3(0, 0, -50)));
   EXPECT_FALSE(m.inside(Vec3(1e12, 0, 0)));
-  EXPECT_FALSE(m.inside(Vec3(NAN, 0, 100)));
+  EXPECT_FALSE(m.inside(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 100)));
 }
 
 TEST(WorkingAreaMask, CastLatticeSitesAreAlwaysInside) {
@@ -45,7 +46,8 @@ TEST(WorkingAreaMask, EverywhereIsInsideEverywhere) {
 TEST(WorkingAreaMask, BadVoxelIsRefused) {
   const CylinderRegion well(1000.0, 200.0);
   EXPECT_THROW(WorkingAreaMask::sample(well, 0.0), InvalidInput);
-  EXPECT_THROW(WorkingAreaMask::sample(well, NAN), InvalidInput);
+  EXPECT_THROW(WorkingAreaMask::sample(well, std::numeric_limits<double>::quiet_NaN()),
+               InvalidInput);
   EXPECT_THROW(WorkingAreaMask::sample(well, 1e-4), InvalidInput);  // > 2^34 voxels
 }
 

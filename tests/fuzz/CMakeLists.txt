@@ -17,3 +17,4 @@ function(condor_add_fuzzer name source corpus)
 endfunction()
 
 condor_add_fuzzer(fuzz_mesh_load fuzz_mesh_load.cpp mesh condor::geometry condor::core)
+condor_add_fuzzer(fuzz_design_parse fuzz_design_parse.cpp design condor::designs condor::core)
