@@ -17,8 +17,8 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<std::string> preset;
   std::optional<double> l0;  ///< lattice spacing override, µm (coarse previews, tests)
-  int threads = 0;     ///< 0: all cores
-  std::string resume;  ///< cells.vtu or checkpoint to continue from
+  int threads = 0;           ///< 0: all cores
+  std::string resume;        ///< cells.vtu or checkpoint to continue from
   std::string mesh_format = "stl";
   bool progress = false;
 };

@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
                       "Contraction parameter Delta in (0, 1), overrides the design");
   run_cmd->add_option("--seed", run.seed, "Random seed, overrides the design");
   run_cmd->add_option("--preset", run.preset, "Annealing preset: fast, paper, thorough");
-  run_cmd->add_option("--l0", run.l0, "Lattice spacing l0 in um, overrides the design (coarse previews)");
+  run_cmd->add_option("--l0", run.l0,
+                      "Lattice spacing l0 in um, overrides the design (coarse previews)");
   run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)");
   run_cmd->add_option("--resume", run.resume, "Continue from a cells.vtu or checkpoint file");
   run_cmd->add_option("--mesh-format", run.mesh_format, "Tissue mesh format: stl, obj, ply")
