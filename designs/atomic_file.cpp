@@ -1,45 +1,20 @@
 #include "designs/atomic_file.h"
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "core/error.h"
+#include "geometry/atomic_file.h"
 
 namespace condor {
-namespace {
-
-std::filesystem::path temporary_name(const std::filesystem::path& file) {
-  // Unique per process and call, in the target's folder so that the rename stays on one
-  // filesystem (and so is atomic).
-  static std::atomic<unsigned> counter{0};
-  std::string name = ".";
-  name += file.filename().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  name += '-';
-  name += std::to_string(counter++);
-  return file.parent_path() / name;
-}
-
-void make_parent(const std::filesystem::path& file) {
-  const auto dir = file.parent_path();
-  if (dir.empty()) return;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InvalidInput(dir.string() + ": cannot create the folder (" + ec.message() + ")");
-}
-
-}  // namespace
 
 void write_file_atomically(const std::filesystem::path& file,
                            const std::function<void(std::ostream&)>& write) {
-  make_parent(file);
-  const auto tmp = temporary_name(file);
+  // Same temporary naming and rename as the mesh and .vdb writers (geometry/atomic_file.h).
+  const auto tmp = temporary_path_for(file);
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -50,9 +25,7 @@ void write_file_atomically(const std::filesystem::path& file,
       out.flush();
       if (!out) throw InvalidInput(file.string() + ": write failed (disk full?)");
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) throw InvalidInput(file.string() + ": cannot rename into place (" + ec.message() + ")");
+    commit_temporary(tmp, file);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
