@@ -92,7 +92,10 @@ TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurf
   const Vec3 hi = positions.colwise().maxCoeff().transpose();
   // Cells packed far tighter than l0 would be a broken state; do not let them blow up the grid.
   const double h = std::max(median_neighbour_distance(positions, l0), 0.05 * l0);
-  const double voxel = o.voxel * h, radius = o.particle_radius * h;
+  // Strongly contracted tissue (Delta ~ 0.8) packs cells to a fraction of l0 across their axis;
+  // a voxel tied to that spacing alone made meshes of ~10^7 triangles for a 60k-cell mold. Floor
+  // the voxel at l0 / 8 (the spheres stay >= 1 voxel in radius, ParticlesToLevelSet's minimum).
+  const double voxel = std::max(o.voxel * h, 0.125 * l0), radius = o.particle_radius * h;
   const double erode = radius - o.boundary_offset * h;
   if (!((hi - lo).maxCoeff() / voxel < double(1 << 20))) {
     std::ostringstream os;
