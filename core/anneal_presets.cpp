@@ -1,6 +1,9 @@
 #include "core/anneal_presets.h"
 
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 
@@ -30,6 +33,15 @@ AnnealPreset make_fast() {
   p.relax = true;
   p.relax_options.max_iterations = 4000;
   p.relax_options.force_tolerance = 1e-5;
+  // Multilevel start: FIRE alone was still lowering the energy of the 60k-cell pillar mold after
+  // 4000 steps (docs/annealing.md). From the interpolated coarse solution a short, cool anneal
+  // finds the fine orientation pattern and FIRE only has short-wavelength work left.
+  p.relax_options.energy_tolerance = 1e-4;
+  p.multilevel_min_cells = 20000;
+  AnnealRun refine = r;
+  refine.schedule = {ScheduleKind::exponential, 100, 1e-3};
+  refine.initial_acceptance = 0.3;
+  p.refine_runs = {refine};
   return p;
 }
 
@@ -120,9 +132,22 @@ const AnnealPreset& anneal_preset(const std::string& name) {
 
 void validate_preset(const AnnealPreset& p) {
   if (p.runs.empty()) throw InvalidInput("preset " + p.name + ": has no anneal runs");
-  for (std::size_t i = 0; i < p.runs.size(); ++i) {
-    const AnnealRun& r = p.runs[i];
-    const std::string label = "preset " + p.name + ", run " + std::to_string(i + 1);
+  if (p.multilevel_min_cells > 0 && p.refine_runs.empty()) {
+    throw InvalidInput("preset " + p.name + ": multilevel without refine runs");
+  }
+  // Below 64 cells a coarse lattice may hold no cell at all; a level must shrink the problem.
+  if (p.multilevel_min_cells > 0 && p.multilevel_min_cells < 64) {
+    throw InvalidInput("preset " + p.name + ": multilevel_min_cells = " +
+                       std::to_string(p.multilevel_min_cells) + ": must be 0 (off) or >= 64");
+  }
+  std::vector<std::pair<const AnnealRun*, std::string>> all;
+  for (std::size_t i = 0; i < p.runs.size(); ++i)
+    all.emplace_back(&p.runs[i], "preset " + p.name + ", run " + std::to_string(i + 1));
+  for (std::size_t i = 0; i < p.refine_runs.size(); ++i)
+    all.emplace_back(&p.refine_runs[i],
+                     "preset " + p.name + ", refine run " + std::to_string(i + 1));
+  for (const auto& [run, label] : all) {
+    const AnnealRun& r = *run;
     validate_schedule(r.schedule, label);
     require_fraction(r.initial_acceptance, label, "initial_acceptance");
     require_fraction(r.target_acceptance, label, "target_acceptance");

@@ -43,6 +43,11 @@ struct AnnealPreset {
   std::vector<AnnealRun> runs;  ///< each starts from the start state; the lowest energy is kept
   bool relax = true;            ///< FIRE-relax each run's result (positions and orientations)
   RelaxOptions relax_options;
+  /// Multilevel start (core/coarse_model.h): a lattice with at least this many cells is first
+  /// solved by this preset on the coarse model (recursively, so the coarsest level has fewer),
+  /// and `refine_runs`, not `runs`, start from the interpolated result. 0 = off.
+  std::size_t multilevel_min_cells = 0;
+  std::vector<AnnealRun> refine_runs;  ///< runs of the levels that start from a coarse solution
 };
 
 /// The preset called `name`. Throws InvalidInput naming the preset and listing the known ones.

@@ -6,9 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "core/anneal_presets.h"
 #include "core/checkpoint.h"
+#include "core/coarse_model.h"
 #include "core/error.h"
 #include "core/relaxer.h"
 #include "core/rng.h"
@@ -26,8 +29,31 @@ std::uint64_t run_seed(std::uint64_t seed, std::uint32_t run) {
   return mix64(seed ^ mix64(0x72756e2d73656564ULL + run));
 }
 
+// Salt of the seeds of the coarse levels, so that they do not replay the fine level's streams.
+constexpr std::uint64_t kCoarseSalt = 0x636f617273652d6cULL;
+
+// Relabels a coarse level's reports ("anneal" -> "anneal, level 2 (2 l0)") and passes
+// cancellation through.
+class LevelProgress final : public Progress {
+ public:
+  LevelProgress(Progress& outer, int level) : outer_(outer), level_(level) {}
+  void report(const ProgressReport& r) override {
+    label_ = std::string(r.stage) + ", coarse level " + std::to_string(level_) + " (" +
+             std::to_string(1 << level_) + " l0)";
+    ProgressReport copy = r;
+    copy.stage = label_;
+    outer_.report(copy);
+  }
+  bool cancelled() const override { return outer_.cancelled(); }
+
+ private:
+  Progress& outer_;
+  int level_;
+  std::string label_;
+};
+
 void verify_checkpoint(const AnnealCheckpoint& c, const Model& model, const AnnealPreset& preset,
-                       const GroundStateOptions& options) {
+                       std::size_t runs, const GroundStateOptions& options) {
   if (c.cells != model.lattice.cells()) {
     throw InvalidInput("checkpoint does not match: it holds " + std::to_string(c.cells) +
                        " cells, the model has " + std::to_string(model.lattice.cells()) +
@@ -46,10 +72,18 @@ void verify_checkpoint(const AnnealCheckpoint& c, const Model& model, const Anne
     throw InvalidInput("checkpoint does not match: it was made with seed " +
                        std::to_string(c.seed) + ", not " + std::to_string(options.seed));
   }
-  if (c.run >= preset.runs.size()) {
+  if (c.run >= runs) {
     throw InvalidInput("checkpoint is corrupt: run " + std::to_string(c.run + 1) + " of preset " +
-                       preset.name + ", which has " + std::to_string(preset.runs.size()));
+                       preset.name + ", which has " + std::to_string(runs));
   }
+}
+
+GroundStateResult search(const Model& model, const State& start, const GroundStateOptions& options,
+                         const AnnealPreset& preset, Progress& progress, CheckpointSink* sink,
+                         const std::string* resume_from, int level);
+
+bool uses_multilevel(const AnnealPreset& preset, const Model& model) {
+  return preset.multilevel_min_cells > 0 && model.lattice.cells() >= preset.multilevel_min_cells;
 }
 
 struct Driver {
@@ -59,7 +93,13 @@ struct Driver {
   const AnnealPreset& preset;
   Progress& progress;
   CheckpointSink* sink;
+  int level;  // 0 = the model asked for; 1, 2, ... = coarse models of twice the spacing each
   AnnealPlan plan;
+  bool multilevel = uses_multilevel(preset, model);
+  const std::vector<AnnealRun>& runs = multilevel ? preset.refine_runs : preset.runs;
+  std::optional<State> coarse_start =
+      std::nullopt;  // the interpolated coarse solution, once computed
+  std::uint64_t coarse_trial_moves = 0;
   Clock::time_point t0 = Clock::now();
   Clock::time_point last_save = Clock::now();
   double seconds_before = 0.0;
@@ -91,8 +131,27 @@ struct Driver {
     return p;
   }
 
+  // The start of every run: `start`, or with the multilevel start the coarse model's ground
+  // state (from `start` restricted to it) interpolated back to this lattice.
+  const State& run_start() {
+    if (!multilevel) return start;
+    if (!coarse_start) {
+      const CoarseModel coarse = coarsen_model(model);
+      GroundStateOptions o = options;
+      o.seed = mix64(options.seed ^ (kCoarseSalt + std::uint64_t(level)));
+      LevelProgress lp(progress, level + 1);
+      const GroundStateResult r = search(coarse.model, restrict_state(coarse, start), o, preset, lp,
+                                         nullptr, nullptr, level + 1);
+      coarse_trial_moves = r.trial_moves;
+      coarse_start = prolongate_state(model, coarse, r.state);
+    }
+    return *coarse_start;
+  }
+
   void start_run(const AnnealRun& r, AnnealCheckpoint& ck) {
-    ck.state = start;
+    const bool first = ck.run == 0 && !coarse_start;
+    ck.state = run_start();
+    if (first) ck.trial_moves += coarse_trial_moves;
     ck.stage = 0;
     ck.sweep = 0;
     ck.position_range = r.initial_position_range * model.lattice.l0;
@@ -189,7 +248,15 @@ std::vector<std::string> preset_names() {
 GroundStateResult find_ground_state(const Model& model, const State& start,
                                     const GroundStateOptions& options, Progress& progress,
                                     CheckpointSink* checkpoint, const std::string* resume_from) {
-  const AnnealPreset& preset = anneal_preset(options.preset);
+  return find_ground_state(model, start, anneal_preset(options.preset), options, progress,
+                           checkpoint, resume_from);
+}
+
+GroundStateResult find_ground_state(const Model& model, const State& start,
+                                    const AnnealPreset& preset, const GroundStateOptions& options,
+                                    Progress& progress, CheckpointSink* checkpoint,
+                                    const std::string* resume_from) {
+  validate_preset(preset);
   if (options.threads < 0) {
     throw InvalidInput("threads = " + std::to_string(options.threads) +
                        ": must be >= 0 (0 = all cores)");
@@ -199,12 +266,25 @@ GroundStateResult find_ground_state(const Model& model, const State& start,
                        std::to_string(options.checkpoint_interval_seconds) + ": must be >= 0");
   }
   validate_state(model.lattice, start);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  GroundStateResult result;
+  arena.execute([&] {
+    result = search(model, start, options, preset, progress, checkpoint, resume_from, 0);
+  });
+  return result;
+}
 
+namespace {
+
+GroundStateResult search(const Model& model, const State& start, const GroundStateOptions& options,
+                         const AnnealPreset& preset, Progress& progress, CheckpointSink* sink,
+                         const std::string* resume_from, int level) {
+  Driver d{model, start, options, preset, progress, sink, level, make_anneal_plan(model)};
   AnnealCheckpoint ck;
   bool resumed = false;
   if (resume_from != nullptr) {
     ck = decode_checkpoint(*resume_from);
-    verify_checkpoint(ck, model, preset, options);
+    verify_checkpoint(ck, model, preset, d.runs.size(), options);
     resumed = true;
   } else {
     ck.model_fingerprint = model_fingerprint(model);
@@ -212,30 +292,26 @@ GroundStateResult find_ground_state(const Model& model, const State& start,
     ck.preset = preset.name;
     ck.seed = options.seed;
   }
-
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  d.seconds_before = resumed ? ck.seconds : 0.0;
+  for (const auto& r : d.runs) d.total_sweeps += std::uint64_t(r.schedule.sweeps);
+  for (; ck.run < d.runs.size(); ++ck.run) {
+    const AnnealRun& r = d.runs[ck.run];
+    d.sweeps_before_run = 0;
+    for (std::uint32_t i = 0; i < ck.run; ++i) d.sweeps_before_run += d.runs[i].schedule.sweeps;
+    if (!resumed) d.start_run(r, ck);
+    resumed = false;
+    d.anneal(r, ck);
+    d.finish_run(ck);
+  }
   GroundStateResult result;
-  arena.execute([&] {
-    Driver d{model, start, options, preset, progress, checkpoint, make_anneal_plan(model)};
-    d.seconds_before = resumed ? ck.seconds : 0.0;
-    for (const auto& r : preset.runs) d.total_sweeps += std::uint64_t(r.schedule.sweeps);
-    for (; ck.run < preset.runs.size(); ++ck.run) {
-      const AnnealRun& r = preset.runs[ck.run];
-      d.sweeps_before_run = 0;
-      for (std::uint32_t i = 0; i < ck.run; ++i)
-        d.sweeps_before_run += preset.runs[i].schedule.sweeps;
-      if (!resumed) d.start_run(r, ck);
-      resumed = false;
-      d.anneal(r, ck);
-      d.finish_run(ck);
-    }
-    result.seconds = d.elapsed();
-  });
+  result.seconds = d.elapsed();
   result.energy = energy_parts(model, ck.best);
   result.state = std::move(ck.best);
   result.trial_moves = ck.trial_moves;
   result.preset = preset.name;
   return result;
 }
+
+}  // namespace
 
 }  // namespace condor

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/anneal_presets.h"
 #include "core/energy.h"
 #include "core/model.h"
 #include "core/progress.h"
@@ -48,6 +49,14 @@ class CheckpointSink {
 /// seed or format version (the message says which); condor::Cancelled when progress.cancelled().
 GroundStateResult find_ground_state(const Model& model, const State& start,
                                     const GroundStateOptions& options,
+                                    Progress& progress = null_progress(),
+                                    CheckpointSink* checkpoint = nullptr,
+                                    const std::string* resume_from = nullptr);
+
+/// The same with a preset given by value (options.preset is ignored): for tests and experiments
+/// with recipes that are not built in. The preset is validated first (validate_preset).
+GroundStateResult find_ground_state(const Model& model, const State& start,
+                                    const AnnealPreset& preset, const GroundStateOptions& options,
                                     Progress& progress = null_progress(),
                                     CheckpointSink* checkpoint = nullptr,
                                     const std::string* resume_from = nullptr);

@@ -174,34 +174,52 @@ Lattice build_fcc_lattice(const Region& region, const LatticeParams& params) {
                        std::to_string(limit) + " cells (memory or max_cells): increase l0");
   }
 
-  Lattice L;
-  L.l0 = params.l0;
-  L.kappa_nn = params.kappa_nn;
-  L.kappa_ratio = params.kappa_ratio;
   std::vector<std::array<std::int32_t, 3>> sites;
   sites.reserve(count);
   for (auto& s : slabs) {
     sites.insert(sites.end(), s.begin(), s.end());
     std::vector<std::array<std::int32_t, 3>>().swap(s);
   }
+  Lattice L = fcc_lattice_on_sites(sites, centre, params);
+  tbb::parallel_for(Index{0}, Index(L.cells()), [&](Index c) {
+    L.fixed[std::size_t(c)] = region.in_tether(L.reference_positions.row(c).transpose()) ? 1 : 0;
+  });
+  return L;
+}
+
+Lattice fcc_lattice_on_sites(const std::vector<std::array<std::int32_t, 3>>& sites,
+                             const Vec3& centre, const LatticeParams& params) {
+  require_positive(params.l0, "l0", " µm");
+  require_positive(params.kappa_nn, "kappa_nn", "");
+  require_positive(params.kappa_ratio, "kappa_ratio", "");
+  require_delta(params.delta, "delta");
+  const double h = params.l0 / kSqrt2;
+  const std::size_t count = sites.size();
+  Lattice L;
+  L.l0 = params.l0;
+  L.kappa_nn = params.kappa_nn;
+  L.kappa_ratio = params.kappa_ratio;
   const auto N = static_cast<Index>(count);
   L.reference_positions.resize(N, 3);
   L.fixed.assign(count, 0);
   L.colour.resize(count);
   tbb::parallel_for(Index{0}, N, [&](Index c) {
     const auto& s = sites[std::size_t(c)];
+    CONDOR_CHECK_MSG(((s[0] + s[1] + s[2]) & 1) == 0, "site " << c << " is not an FCC site");
     const Vec3 p = centre + h * Vec3(double(s[0]), double(s[1]), double(s[2]));
     L.reference_positions.row(c) = p.transpose();
-    L.fixed[std::size_t(c)] = region.in_tether(p) ? 1 : 0;
     L.colour[std::size_t(c)] = static_cast<std::uint8_t>(fcc_colour(s));
   });
-
   auto less_kji = [](const std::array<std::int32_t, 3>& a, const std::array<std::int32_t, 3>& b) {
     if (a[2] != b[2]) return a[2] < b[2];
     if (a[1] != b[1]) return a[1] < b[1];
     return a[0] < b[0];
   };
-  CONDOR_DCHECK(std::is_sorted(sites.begin(), sites.end(), less_kji));
+  CONDOR_CHECK_MSG(std::adjacent_find(sites.begin(), sites.end(),
+                                      [&](const auto& a, const auto& b) {
+                                        return !less_kji(a, b);
+                                      }) == sites.end(),
+                   "lattice sites are not sorted by (k, j, i) without duplicates");
   auto find_cell = [&](const std::array<std::int32_t, 3>& s) -> Index {
     auto it = std::lower_bound(sites.begin(), sites.end(), s, less_kji);
     if (it == sites.end() || *it != s) return -1;

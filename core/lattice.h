@@ -85,6 +85,14 @@ int fcc_colour(const std::array<std::int32_t, 3>& site);
 /// a region that holds no lattice site, and for a lattice larger than max_cells or memory.
 Lattice build_fcc_lattice(const Region& region, const LatticeParams& params);
 
+/// The FCC lattice on given sites: integer triples (i, j, k), i + j + k even, sorted by (k, j, i)
+/// without repeats, cast at centre + (l0 / sqrt 2) (i, j, k); springs join the present nearest
+/// and next-nearest neighbours; no cell is fixed; every spring has Delta = params.delta.
+/// build_fcc_lattice is the scan of a region followed by this; the multilevel search
+/// (core/coarse_model.h) builds its coarse lattices with it.
+Lattice fcc_lattice_on_sites(const std::vector<std::array<std::int32_t, 3>>& sites,
+                             const Vec3& centre, const LatticeParams& params);
+
 /// Per-cell Delta field (uneven seeding): each spring gets the mean of its two cells' values.
 /// Throws InvalidInput if the size is wrong or a value is outside [0, 1).
 void set_cell_delta(Lattice& lattice, const Eigen::VectorXd& cell_delta);

@@ -136,6 +136,10 @@ RelaxResult relax(const Model& model, State& state, const RelaxOptions& options,
     throw InvalidInput("relax max_iterations = " + std::to_string(options.max_iterations) +
                        ": must be > 0");
   }
+  if (!(options.energy_tolerance >= 0.0) || !std::isfinite(options.energy_tolerance)) {
+    throw InvalidInput("relax energy_tolerance = " + std::to_string(options.energy_tolerance) +
+                       ": must be a finite number >= 0");
+  }
   if (!(options.force_tolerance > 0.0) || !std::isfinite(options.force_tolerance)) {
     throw InvalidInput("relax force_tolerance = " + std::to_string(options.force_tolerance) +
                        ": must be a positive finite number");
@@ -156,6 +160,7 @@ RelaxResult relax(const Model& model, State& state, const RelaxOptions& options,
   double dt = kDtStart * time_unit;
   double alpha = kAlphaStart;
   int steps_since_reset = 0;
+  double last_energy = 0.0;  // at the last multiple of 256 steps
   RelaxResult result;
 
   auto for_chunks = [&](auto&& body) {
@@ -256,6 +261,13 @@ RelaxResult relax(const Model& model, State& state, const RelaxOptions& options,
       r.fraction = double(it) / double(options.max_iterations);
       r.energy = total_energy(model, state);
       progress.report(r);
+      // energy_parts sums in fixed chunks, so this test is the same for any thread count.
+      if (it > 0 && options.energy_tolerance > 0.0 &&
+          last_energy - r.energy <= options.energy_tolerance * std::abs(r.energy)) {
+        result.settled = true;
+        break;
+      }
+      last_energy = r.energy;
     }
   }
   result.energy = total_energy(model, state);

@@ -18,12 +18,16 @@ struct RelaxOptions {
   bool orientations = true;       ///< move the orientations of all cells
   int max_iterations = 10000;     ///< FIRE steps (> 0)
   double force_tolerance = 1e-6;  ///< converged when every cell's force is below this × kappa_NN l0
+  /// Also stop when 256 steps lower E by less than this fraction of |E| (0 = never): FIRE creeps
+  /// on soft modes long after the energy has settled (docs/annealing.md).
+  double energy_tolerance = 0.0;
 };
 
 struct RelaxResult {
   int iterations = 0;      ///< FIRE steps taken
   double energy = 0.0;     ///< total energy E at the end, kappa_NN µm^2
   bool converged = false;  ///< the force tolerance was reached within max_iterations
+  bool settled = false;    ///< stopped by energy_tolerance
 };
 
 /// The analytic gradient of energy_gradient (core/energy.h): dE/dx_i and dE/ds_i projected on

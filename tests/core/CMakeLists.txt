@@ -3,6 +3,7 @@ condor_add_test_suite(core_tests
     analytic_region_test.cpp
     anneal_schedule_test.cpp
     checkpoint_test.cpp
+    coarse_model_test.cpp
     contraction_test.cpp
     deformation_test.cpp
     energy_test.cpp

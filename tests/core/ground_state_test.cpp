@@ -267,6 +267,79 @@ TEST_F(GroundState, RefusesBadPresetsAndCheckpoints) {
             std::string::npos);
 }
 
+// `fast` with the multilevel start switched on for small lattices: the few hundred cells of the
+// fixture get one coarse level of a few dozen cells.
+AnnealPreset multilevel_fast() {
+  AnnealPreset p = anneal_preset("fast");
+  p.multilevel_min_cells = 64;
+  return p;
+}
+
+TEST_F(GroundState, MultilevelStartReachesZeroEnergyAtZeroDelta) {
+  const Model m = make_model(testing::small_box(100.0, 4, 4, 4), testing::params(100.0, 0.0));
+  ASSERT_GE(m.lattice.cells(), 64u);
+  const AnnealPreset preset = multilevel_fast();
+  const GroundStateResult r =
+      find_ground_state(m, cast_state(m.lattice, 1), preset, GroundStateOptions{});
+  // As EveryPreset.ZeroDelta...: a FIRE-relaxed preset ends below 1e-4 per cell and 1e-3 strain.
+  EXPECT_LT(r.energy.total() / double(m.lattice.cells()), 1e-4);
+  EXPECT_LT(worst_spring_strain(m, r.state), 1e-3);
+  // The coarse level's trials are counted too: more than the refine run's alone.
+  const AnnealRun& refine = preset.refine_runs.front();
+  const std::uint64_t per_sweep =
+      std::uint64_t(refine.trials[0] + refine.trials[1] + refine.trials[2]) * m.lattice.cells();
+  EXPECT_GT(r.trial_moves, per_sweep * std::uint64_t(refine.schedule.sweeps));
+}
+
+TEST_F(GroundState, MultilevelStartIsDeterministicAndResumable) {
+  const State start = cast_state(model.lattice, 8);
+  const AnnealPreset preset = multilevel_fast();
+  GroundStateOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  one.checkpoint_interval_seconds = 0.0;
+  Recorder rec;
+  const GroundStateResult a = find_ground_state(model, start, preset, one, null_progress(), &rec);
+  const GroundStateResult b = find_ground_state(model, start, preset, two);
+  EXPECT_TRUE(a.state.positions == b.state.positions);
+  EXPECT_TRUE(a.state.orientations == b.state.orientations);
+  EXPECT_EQ(a.trial_moves, b.trial_moves);
+  // Checkpoints are of the fine level only (the coarse level is recomputed when needed).
+  ASSERT_GT(rec.saved.size(), 10u);
+  for (std::size_t i : {std::size_t(0), rec.saved.size() - 1}) {
+    const GroundStateResult r =
+        find_ground_state(model, start, preset, one, null_progress(), nullptr, &rec.saved[i]);
+    EXPECT_TRUE(r.state.positions == a.state.positions) << "checkpoint " << i;
+    EXPECT_TRUE(r.state.orientations == a.state.orientations) << "checkpoint " << i;
+    EXPECT_EQ(r.trial_moves, a.trial_moves) << "checkpoint " << i;
+  }
+  // The fine lattice is the fixture's, but the preset has a refine run list of its own: a
+  // checkpoint of plain `fast` on this model still resumes only with plain `fast`.
+  EXPECT_EQ(a.preset, "fast");
+}
+
+TEST_F(GroundState, MultilevelReportsCoarseLevelsAndCancelsThere) {
+  struct Stages : Progress {
+    std::vector<std::string> seen;
+    void report(const ProgressReport& r) override {
+      if (seen.empty() || seen.back() != r.stage) seen.emplace_back(r.stage);
+    }
+  } stages;
+  const State start = cast_state(model.lattice, 8);
+  find_ground_state(model, start, multilevel_fast(), GroundStateOptions{}, stages);
+  ASSERT_GE(stages.seen.size(), 4u);
+  EXPECT_EQ(stages.seen.front(), "anneal, coarse level 1 (2 l0)");
+  EXPECT_EQ(stages.seen.back(), "relax");
+  // Cancelled during the coarse level: Cancelled, and no checkpoint (nothing of the fine level
+  // exists yet; a rerun repeats the coarse level, a few percent of the work).
+  CancelAfter early(3);
+  Recorder rec;
+  EXPECT_THROW(
+      find_ground_state(model, start, multilevel_fast(), GroundStateOptions{}, early, &rec),
+      Cancelled);
+  EXPECT_TRUE(rec.saved.empty());
+}
+
 TEST(Presets, AreKnownValidAndImpossibleSchedulesAreRefused) {
   EXPECT_EQ(preset_names(), (std::vector<std::string>{"fast", "paper", "thorough"}));
   for (const auto& name : preset_names()) EXPECT_NO_THROW(validate_preset(anneal_preset(name)));

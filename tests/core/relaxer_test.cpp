@@ -166,6 +166,34 @@ TEST(Relax, RefusesBadOptions) {
   opt.max_iterations = 10;
   opt.force_tolerance = std::nan("");
   EXPECT_THROW(relax(m, s, opt), InvalidInput);
+  opt.force_tolerance = 1e-6;
+  opt.energy_tolerance = -1e-3;
+  EXPECT_THROW(relax(m, s, opt), InvalidInput);
+}
+
+TEST(Relax, EnergyToleranceStopsOnceTheEnergySettles) {
+  // The same relaxation with and without the energy test: with it, FIRE stops at the first
+  // multiple of 256 steps where the last 256 lowered E by less than the tolerance, at an energy
+  // within that fraction of where the force test stops; without it, only the force test stops.
+  const auto region = testing::small_box(100.0, 3, 3, 2);
+  const Model m = make_model(region, testing::params(100.0, 0.5));
+  RelaxOptions opt;
+  opt.force_tolerance = 1e-7;
+  opt.max_iterations = 50000;
+  State full = cast_state(m.lattice, 11);
+  const RelaxResult a = relax(m, full, opt);
+  ASSERT_TRUE(a.converged);
+  EXPECT_FALSE(a.settled);
+  opt.energy_tolerance = 1e-3;
+  State early = cast_state(m.lattice, 11);
+  const RelaxResult b = relax(m, early, opt);
+  EXPECT_TRUE(b.settled);
+  EXPECT_FALSE(b.converged);
+  EXPECT_EQ(b.iterations % 256, 1);  // the test follows step 256 k (steps counted from 1)
+  EXPECT_LT(b.iterations, a.iterations);
+  EXPECT_GE(b.energy, a.energy);
+  // A test, not a bound: the energy still to come is not limited by the last 256 steps' drop.
+  EXPECT_LT(b.energy - a.energy, 1e-2 * std::abs(a.energy));
 }
 
 }  // namespace

@@ -1,0 +1,249 @@
+#include "core/coarse_model.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "core/error.h"
+
+namespace condor {
+namespace {
+
+using Site = std::array<std::int32_t, 3>;
+
+// Integer FCC coordinates of every fine cell relative to cell 0, in units of h = l0 / sqrt 2
+// (the lattice stores only positions; its sites are centre + h (i, j, k), so differences of
+// reference positions are h times integers, up to rounding).
+std::vector<Site> relative_sites(const Lattice& L) {
+  const double h = L.l0 / std::numbers::sqrt2;
+  const auto n = Index(L.cells());
+  std::vector<Site> sites(static_cast<std::size_t>(n));
+  const Vec3 origin = L.reference_positions.row(0).transpose();
+  tbb::parallel_for(Index{0}, n, [&](Index c) {
+    const Vec3 d = (L.reference_positions.row(c).transpose() - origin) / h;
+    Site s{};
+    for (int a = 0; a < 3; ++a) {
+      const double r = std::round(d[a]);
+      CONDOR_CHECK_MSG(std::abs(d[a] - r) < 1e-6, "cell " << c << " is not on the FCC lattice");
+      s[std::size_t(a)] = std::int32_t(r);
+    }
+    sites[std::size_t(c)] = s;
+  });
+  return sites;
+}
+
+// Delta of each fine cell: the value its springs share, else their mean.
+std::vector<double> cell_delta(const Lattice& L) {
+  std::vector<double> lo(L.cells(), 1.0), hi(L.cells(), -1.0), sum(L.cells(), 0.0);
+  std::vector<int> count(L.cells(), 0);
+  for (std::size_t s = 0; s < L.springs(); ++s) {
+    for (Index c : {L.spring_i[s], L.spring_j[s]}) {
+      const auto k = std::size_t(c);
+      lo[k] = std::min(lo[k], L.delta[s]);
+      hi[k] = std::max(hi[k], L.delta[s]);
+      sum[k] += L.delta[s];
+      ++count[k];
+    }
+  }
+  std::vector<double> d(L.cells(), 0.0);
+  for (std::size_t c = 0; c < L.cells(); ++c) {
+    if (count[c] == 0) continue;
+    d[c] = lo[c] == hi[c] ? lo[c] : sum[c] / count[c];
+  }
+  return d;
+}
+
+}  // namespace
+
+CoarseModel coarsen_model(const Model& fine) {
+  const Lattice& L = fine.lattice;
+  if (L.cells() == 0) throw InvalidInput("coarsen_model: the fine lattice has no cells");
+  const std::vector<Site> sites = relative_sites(L);
+  std::array<std::size_t, kColours> members{};
+  for (const Site& s : sites) ++members[std::size_t(fcc_colour(s))];
+  const auto colour = int(std::max_element(members.begin(), members.end()) - members.begin());
+  if (members[std::size_t(colour)] == 0) {
+    throw InvalidInput("coarsen_model: no cell on a coarse site");
+  }
+
+  CoarseModel coarse;
+  std::vector<Site> coarse_sites;
+  coarse_sites.reserve(members[std::size_t(colour)]);
+  Site first{};
+  for (std::size_t c = 0; c < sites.size(); ++c) {
+    if (fcc_colour(sites[c]) != colour) continue;
+    if (coarse.fine_of.empty()) first = sites[c];
+    // (site - first) is in 2 FCC, so half of it is an FCC site of the coarse lattice; the fine
+    // order (k, j, i) is kept.
+    coarse_sites.push_back(
+        {(sites[c][0] - first[0]) / 2, (sites[c][1] - first[1]) / 2, (sites[c][2] - first[2]) / 2});
+    coarse.fine_of.push_back(Index(c));
+  }
+
+  LatticeParams p;
+  p.l0 = 2.0 * L.l0;
+  p.kappa_nn = L.kappa_nn;
+  p.kappa_ratio = L.kappa_ratio;
+  const Vec3 centre = L.reference_positions.row(coarse.fine_of.front()).transpose();
+  coarse.model.lattice = fcc_lattice_on_sites(coarse_sites, centre, p);
+  Lattice& C = coarse.model.lattice;
+  const std::vector<double> fine_delta = cell_delta(L);
+  Eigen::VectorXd delta(Index(C.cells()));
+  for (std::size_t c = 0; c < C.cells(); ++c) {
+    const auto f = std::size_t(coarse.fine_of[c]);
+    // Bit-identical to the fine site (centre + 2h i' rounds differently from centre' + h i), so
+    // a coarse cast site is inside the working-area mask exactly when the fine one is.
+    C.reference_positions.row(Index(c)) = L.reference_positions.row(Index(f));
+    C.fixed[c] = L.fixed[f];
+    delta[Index(c)] = fine_delta[f];
+  }
+  set_cell_delta(C, delta);
+  // set_cell_delta averages two cells' values; for a uniform field keep the exact value.
+  for (std::size_t s = 0; s < C.springs(); ++s) {
+    const double a = delta[C.spring_i[s]], b = delta[C.spring_j[s]];
+    if (a == b) C.delta[s] = a;
+  }
+  coarse.model.working_area = fine.working_area;
+  coarse.model.penalty = fine.penalty;
+  return coarse;
+}
+
+State restrict_state(const CoarseModel& coarse, const State& fine) {
+  const auto n = Index(coarse.fine_of.size());
+  State s;
+  s.positions.resize(n, 3);
+  s.orientations.resize(n, 3);
+  for (Index c = 0; c < n; ++c) {
+    const Index f = coarse.fine_of[std::size_t(c)];
+    CONDOR_CHECK(f < fine.positions.rows());
+    s.positions.row(c) = fine.positions.row(f);
+    s.orientations.row(c) = fine.orientations.row(f);
+  }
+  return s;
+}
+
+State prolongate_state(const Model& fine, const CoarseModel& coarse, const State& coarse_state) {
+  const Lattice& L = fine.lattice;
+  const auto n = Index(L.cells());
+  CONDOR_CHECK(coarse_state.positions.rows() == Index(coarse.fine_of.size()));
+  State s;
+  s.positions = L.reference_positions;
+  s.orientations = Points::Zero(n, 3);
+  std::vector<std::uint8_t> placed(std::size_t(n), 0);
+  for (std::size_t c = 0; c < coarse.fine_of.size(); ++c) {
+    const Index f = coarse.fine_of[c];
+    s.positions.row(f) = coarse_state.positions.row(Index(c));
+    s.orientations.row(f) = coarse_state.orientations.row(Index(c));
+    placed[std::size_t(f)] = 1;
+  }
+  const double pair_tolerance = 1e-6 * L.l0;
+  // How a cell may be placed from its placed neighbours, best first; each is exact for an affine
+  // deformation except the last.
+  enum class Rule { midpoint, extrapolation, mean };
+  // Place cell c: from the midpoints of opposite pairs (j, j') with x_j + x_j' = 2 x_c in the cast
+  // lattice; else (rule >= extrapolation) from lines c, j = c + w, k = j + w: u_c = 2 u_j - u_k;
+  // else (rule mean) from the mean of the placed neighbours. Returns whether c was placed.
+  auto place = [&](Index c, Rule rule, std::vector<std::uint8_t>& next) {
+    const std::size_t base = std::size_t(c) * kMaxNeighbours;
+    const int count = L.neighbour_count[std::size_t(c)];
+    const Vec3 xc = L.reference_positions.row(c).transpose();
+    auto u_of = [&](Index j) {
+      return Vec3((s.positions.row(j) - L.reference_positions.row(j)).transpose());
+    };
+    auto add_orientation = [&](Vec3& q, Index j) {
+      const Vec3 sj = s.orientations.row(j).transpose();
+      q += q.dot(sj) >= 0.0 ? sj : Vec3(-sj);
+    };
+    Vec3 u_mid = Vec3::Zero(), q_mid = Vec3::Zero(), u_line = Vec3::Zero(), q_line = Vec3::Zero(),
+         u_all = Vec3::Zero(), q_all = Vec3::Zero();
+    int mids = 0, lines = 0, all = 0;
+    for (int a = 0; a < count; ++a) {
+      const Index j = L.neighbour[base + std::size_t(a)];
+      if (!placed[std::size_t(j)]) continue;
+      const Vec3 xj = L.reference_positions.row(j).transpose();
+      u_all += u_of(j);
+      add_orientation(q_all, j);
+      ++all;
+      for (int b = a + 1; b < count; ++b) {
+        const Index k = L.neighbour[base + std::size_t(b)];
+        if (!placed[std::size_t(k)]) continue;
+        const Vec3 mid = 0.5 * (xj + L.reference_positions.row(k).transpose());
+        if ((mid - xc).norm() > pair_tolerance) continue;
+        u_mid += 0.5 * (u_of(j) + u_of(k));
+        add_orientation(q_mid, j);
+        add_orientation(q_mid, k);
+        ++mids;
+      }
+      if (rule == Rule::midpoint) continue;
+      const std::size_t jbase = std::size_t(j) * kMaxNeighbours;
+      for (int b = 0; b < L.neighbour_count[std::size_t(j)]; ++b) {
+        const Index k = L.neighbour[jbase + std::size_t(b)];
+        if (!placed[std::size_t(k)]) continue;
+        const Vec3 xk = L.reference_positions.row(k).transpose();
+        if ((xk - 2.0 * xj + xc).norm() > pair_tolerance) continue;
+        u_line += 2.0 * u_of(j) - u_of(k);
+        add_orientation(q_line, j);
+        ++lines;
+      }
+    }
+    Vec3 u, q;
+    if (mids > 0) {
+      u = u_mid / double(mids);
+      q = q_mid;
+    } else if (rule != Rule::midpoint && lines > 0) {
+      u = u_line / double(lines);
+      q = q_line;
+    } else if (rule == Rule::mean && all > 0) {
+      u = u_all / double(all);
+      q = q_all;
+    } else {
+      return false;
+    }
+    if (!L.fixed[std::size_t(c)]) {
+      // Extrapolated edge cells can land beyond a wall the coarse lattice did not resolve: move
+      // them back along their displacement until inside (the cast site is).
+      double t = 1.0;
+      while (t > 0.0 && !fine.working_area.inside(xc + t * u)) t -= 0.125;
+      s.positions.row(c) = (xc + std::max(t, 0.0) * u).transpose();
+    }
+    const double norm = q.norm();
+    s.orientations.row(c) = norm > 0.0 ? Vec3(q / norm).transpose() : Vec3(1, 0, 0).transpose();
+    next[std::size_t(c)] = 1;
+    return true;
+  };
+  // Each pass reads only cells placed before it, so the result does not depend on the visiting
+  // order or the thread count. A pass uses the best rule that places any cell.
+  std::vector<std::uint8_t> next = placed;
+  for (int pass = 0; pass < 1024; ++pass) {
+    bool missing = false;
+    for (Rule rule : {Rule::midpoint, Rule::extrapolation, Rule::mean}) {
+      std::atomic<bool> progress{false}, left{false};
+      tbb::parallel_for(Index{0}, n, [&](Index c) {
+        if (placed[std::size_t(c)] || next[std::size_t(c)]) return;
+        if (place(c, rule, next)) {
+          progress.store(true, std::memory_order_relaxed);
+        } else {
+          left.store(true, std::memory_order_relaxed);
+        }
+      });
+      missing = left.load();
+      if (progress.load()) break;
+    }
+    if (next == placed) break;  // nothing left that a neighbour could place
+    placed = next;
+    if (!missing) return s;
+  }
+  // Cells with no path to a coarse cell (a fragment of the working area smaller than the coarse
+  // spacing): their cast sites, orientations along x.
+  for (Index c = 0; c < n; ++c) {
+    if (!placed[std::size_t(c)]) s.orientations.row(c) = Vec3(1, 0, 0).transpose();
+  }
+  return s;
+}
+
+}  // namespace condor
