@@ -31,10 +31,16 @@ using Side = CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>;
 using Tree = Side::AABB_tree;
 using Grid = openvdb::FloatGrid;
 
-// Half-width of the narrow bands, voxels (OpenVDB's default). The exact test covers |phi| < kBand
-// voxels, well inside it.
+// Half-width of the narrow bands, voxels (OpenVDB's default).
 constexpr float kHalfWidth = 3.0f;
+// Tethers: the level set's sign is trusted where |phi| > kExactBand voxels; CGAL decides inside.
 constexpr double kExactBand = 1.5;  // voxels
+// OpenVDB's meshToVolume gives a voxel the distance to every triangle within sqrt(0.75) voxels of
+// it (the flood fill round each triangle in VoxelizePolygons stops at squared index-space
+// distance 0.75), so with renormalization and intersecting-voxel removal off, a voxel whose
+// nearest triangle is that close holds the exact distance; a farther one holds at least
+// sqrt(0.75) voxels.
+constexpr double kExactReach = 0.86602540378443865;  // sqrt(0.75), voxels
 constexpr double kMaxVoxels = 4.0e8;
 constexpr double kMaxCellsPerAxis = double(1 << 20);
 
@@ -42,7 +48,8 @@ constexpr double kMaxCellsPerAxis = double(1 << 20);
 // built and its distance accelerator primed up front, so that concurrent queries only read.
 class ExactSide {
  public:
-  explicit ExactSide(const TriangleMesh& m) {
+  // with_distance: also answer squared_distance (builds CGAL's distance accelerator).
+  ExactSide(const TriangleMesh& m, bool with_distance) {
     std::vector<SurfaceMesh::Vertex_index> vid;
     for (Eigen::Index v = 0; v < m.vertices.rows(); ++v)
       vid.push_back(mesh_.add_vertex(Point(m.vertices(v, 0), m.vertices(v, 1), m.vertices(v, 2))));
@@ -54,7 +61,7 @@ class ExactSide {
     }
     tree_ = std::make_unique<Tree>(faces(mesh_).first, faces(mesh_).second, mesh_);
     tree_->build();
-    tree_->accelerate_distance_queries();
+    if (with_distance) tree_->accelerate_distance_queries();
     side_ = std::make_unique<Side>(*tree_);
   }
   bool inside(const Vec3& p) const {
@@ -104,16 +111,46 @@ double volume_of(const Grid& g) {
 
 }  // namespace
 
+// What the level set alone says about a point.
+enum class LevelSetSide { inside, outside, undecided };
+
 struct MoldRegion::Impl {
   double voxel = 25.0;
   double capture = 0.0;
   Vec3 offset = Vec3::Zero();  // world = local + offset; grids live in local coordinates
   Aabb box;                    // cavity bounds, world µm
   Aabb tether_box;             // tether bounds grown by the capture distance, world µm
-  Grid::Ptr cavity, tether, working, penalty;
+  Grid::Ptr cavity, tether, working;
   std::unique_ptr<ExactSide> cavity_exact, tether_exact;
   double working_volume = 0.0, tether_volume = 0.0;
+  double tolerance =
+      1e-4;  // float round-off of the cavity level set, voxels (see make_mold_region)
   mutable std::atomic<std::size_t> exact_queries{0};
+
+  // The cavity's side from its level set, where the level set can prove it. For a grid node x
+  // with value v, L = min(|v| - tol, sqrt(0.75) - 2 tol) voxels is a lower bound of x's distance
+  // to the surface (kExactReach), so every point within L of x lies on x's side. A point is
+  // decided when one corner of its voxel is that close; the others (a shell about a quarter
+  // voxel thick round the surface) are left to CGAL. Node signs are OpenVDB's.
+  LevelSetSide cavity_side(const Vec3& p) const {
+    const Vec3 x = (p - offset) / voxel;
+    const Vec3 lo = x.array().floor();
+    const Vec3 f = x - lo;
+    const openvdb::Coord base(int(lo.x()), int(lo.y()), int(lo.z()));
+    auto acc = cavity->getConstUnsafeAccessor();
+    const double reach = kExactReach - 2.0 * tolerance;
+    // The nearest corner first: it decides almost every point away from the surface.
+    const int nearest = (f.x() >= 0.5 ? 1 : 0) | (f.y() >= 0.5 ? 2 : 0) | (f.z() >= 0.5 ? 4 : 0);
+    for (int k = 0; k < 8; ++k) {
+      const int c = k == 0 ? nearest : (k == nearest ? 0 : k);
+      const Vec3 corner(double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1));
+      const double v = double(acc.getValue(base.offsetBy(c & 1, (c >> 1) & 1, (c >> 2) & 1)));
+      const double bound = std::min(std::abs(v) / voxel - tolerance, reach);
+      if (bound > (f - corner).norm())
+        return v < 0.0 ? LevelSetSide::inside : LevelSetSide::outside;
+    }
+    return LevelSetSide::undecided;
+  }
 
   // Signed distance from the level set, µm, trilinear; the grid's sign is trusted beyond
   // kExactBand.
@@ -125,9 +162,8 @@ struct MoldRegion::Impl {
 
   bool in_cavity(const Vec3& p) const {
     if (!box.contains(p)) return false;  // also false for NaN
-    const double d = double(phi(*cavity, p));
-    if (d < -kExactBand * voxel) return true;
-    if (d > kExactBand * voxel) return false;
+    const LevelSetSide side = cavity_side(p);
+    if (side != LevelSetSide::undecided) return side == LevelSetSide::inside;
     exact_queries.fetch_add(1, std::memory_order_relaxed);
     return cavity_exact->inside(p);
   }
@@ -213,7 +249,18 @@ void MoldRegion::write_vdb(const std::filesystem::path& dir) const {
   };
   write(impl_->working, "working_area");
   write(impl_->tether, "tether");
-  write(impl_->penalty, "penalty");
+  // The penalty grid only exists to be written: built here, not in make_mold_region (it costs
+  // as much as the cavity level set of a large mold).
+  const Vec3 pad = Vec3::Constant(2.0 * impl_->voxel);
+  const Vec3 lo = impl_->box.lo - impl_->offset - pad, hi = impl_->box.hi - impl_->offset + pad;
+  const auto local = openvdb::math::Transform::createLinearTransform(impl_->voxel);
+  Grid::Ptr penalty = openvdb::tools::createLevelSetBox<Grid>(
+      openvdb::math::BBox<openvdb::Vec3s>(
+          openvdb::Vec3s(float(lo.x()), float(lo.y()), float(lo.z())),
+          openvdb::Vec3s(float(hi.x()), float(hi.y()), float(hi.z()))),
+      *local, kHalfWidth);
+  openvdb::tools::csgDifference(*penalty, *impl_->working->deepCopy());
+  write(penalty, "penalty");
 }
 
 std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
@@ -250,7 +297,14 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
   }
   // Grids live in a frame centred on the cavity: OpenVDB works in float, and CAD origins far
   // from the part (coordinates of 1e9) must not cost precision. What must fit is the extent.
-  impl->offset = (impl->box.centre() / spec.voxel).array().round() * spec.voxel;
+  // The nodes sit 0.6 voxel below the box corner (plus whole voxels): core samples its
+  // working-area mask at box.lo + (i - 1/2) mask voxels, and a sample at the centre of a level-set
+  // voxel is sqrt(0.75) voxel from every node, the one place cavity_side can never decide. At
+  // this shift a mask voxel equal to the region's (l0/4 both) puts every sample 0.1 voxel from a
+  // node along each axis; half or twice the size, 0.35 or 0.4.
+  impl->offset =
+      impl->box.lo +
+      spec.voxel * ((impl->box.extent() / (2.0 * spec.voxel)).array().round() - 0.6).matrix();
   const double band_voxels = 2.0 * double(kHalfWidth) + spec.capture_distance / spec.voxel;
   double area = 0.0;
   for (const auto& m : spec.cavity) area += surface_area(m);
@@ -287,8 +341,22 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
   std::vector<openvdb::Vec3I> tris;
   const TriangleMesh cavity_all = merge_meshes(spec.cavity);
   to_vdb(cavity_all, pts, tris);
-  impl->cavity = openvdb::tools::meshToLevelSet<Grid>(*xf, pts, tris, kHalfWidth);
-  impl->cavity_exact = std::make_unique<ExactSide>(cavity_all);
+  {
+    // Points in index space. Renormalization and intersecting-voxel removal would move the
+    // exact distances near the surface (they mend self-intersections; a checked body has none),
+    // and cavity_side relies on them.
+    for (auto& q : pts) q /= float(spec.voxel);
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
+    impl->cavity =
+        openvdb::tools::meshToVolume<Grid>(adapter, *xf, kHalfWidth, kHalfWidth,
+                                           openvdb::tools::DISABLE_RENORMALIZATION |
+                                               openvdb::tools::DISABLE_INTERSECTING_VOXEL_REMOVAL);
+  }
+  // Round-off of the level set, voxels: vertices rounded to float in index space (relative
+  // 2^-24 of coordinates up to `reach` voxels), distances computed in float. Four times that,
+  // plus 1e-4, is ample.
+  impl->tolerance = 1e-4 + 4.0 * std::ldexp(reach / spec.voxel + 2.0, -24);
+  impl->cavity_exact = std::make_unique<ExactSide>(cavity_all, false);
 
   if (!spec.tethers.empty()) {
     const float ex_band = kHalfWidth + float(spec.capture_distance / spec.voxel);
@@ -320,7 +388,7 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
         openvdb::tools::csgUnion(*impl->tether, *body);
     }
     const TriangleMesh tether_all = merge_meshes(spec.tethers);
-    impl->tether_exact = std::make_unique<ExactSide>(tether_all);
+    impl->tether_exact = std::make_unique<ExactSide>(tether_all, spec.capture_distance > 0.0);
     impl->tether_box = mesh_bounds(tether_all);
     impl->working = impl->cavity->deepCopy();
     openvdb::tools::csgDifference(*impl->working, *impl->tether->deepCopy());
@@ -337,15 +405,6 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
                        " µm^3, less than one lattice site (l0^3/sqrt(2) = " + num(site) +
                        " µm^3): no cells fit");
   }
-  const Vec3 pad = Vec3::Constant(2.0 * spec.voxel);
-  const Vec3 lo = impl->box.lo - impl->offset - pad, hi = impl->box.hi - impl->offset + pad;
-  Grid::Ptr box = openvdb::tools::createLevelSetBox<Grid>(
-      openvdb::math::BBox<openvdb::Vec3s>(
-          openvdb::Vec3s(float(lo.x()), float(lo.y()), float(lo.z())),
-          openvdb::Vec3s(float(hi.x()), float(hi.y()), float(hi.z()))),
-      *xf, kHalfWidth);
-  openvdb::tools::csgDifference(*box, *impl->working->deepCopy());
-  impl->penalty = box;
   return std::unique_ptr<MoldRegion>(new MoldRegion(std::move(impl)));
 }
 

@@ -47,7 +47,7 @@ TEST(MoldRegion, VolumesWithinOnePercentOfTheMesh) {
     const double v = mesh_volume(m);
     EXPECT_NEAR(region->working_area_volume(), v, 0.01 * v);
     const Vec3 e = mesh_bounds(m).extent();
-    EXPECT_NEAR(region->penalty_volume(), e.prod() - region->working_area_volume(), 1e-6 * v);
+    EXPECT_NEAR(region->penalty_volume(), e.prod() - v, 0.01 * v);
     EXPECT_EQ(region->tether_volume(), 0.0);
   }
 }
@@ -76,10 +76,89 @@ TEST(MoldRegion, InsideTestAgreesWithCgalExactOnRandomPoints) {
   EXPECT_EQ(disagree, 0);
   // The torus fills about 30% of its box.
   EXPECT_GT(inside, n / 10);
-  // The exact path serves only the ~1.5-voxel shell round the surface.
-  // (torus area 4 pi^2 R r times a 3-voxel shell over the grown box: ~16% of the points).
-  EXPECT_LT(double(exact), 0.2 * double(n));
-  EXPECT_GT(double(exact), 0.05 * double(n));
+  // The exact path serves only a shell round the surface, about half a voxel thick (torus area
+  // 4 pi^2 R r times 0.5 voxel over the grown box: ~2.6% of the points; a 3-voxel shell would
+  // be 16%).
+  EXPECT_LT(double(exact), 0.05 * double(n));
+  EXPECT_GT(double(exact), 0.005 * double(n));
+}
+
+// Signed distance to an axis-aligned box, µm (negative inside).
+double box_distance(const Aabb& b, const Vec3& p) {
+  const Vec3 q = (p - b.centre()).cwiseAbs() - 0.5 * b.extent();
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+// The level set decides a point only where a node of its voxel provably lies on its side
+// (cavity_side); everything else goes to CGAL. Points at every distance from the surface of a
+// box -- round its faces, edges and corners, where OpenVDB's signs are least sure -- agree with
+// CGAL; beyond 1.8 voxels (two node-to-point distances of sqrt(0.75) voxel) the level set
+// decides every one alone, and so it does for core's mask samples, which sit at a fixed place
+// in the level set's voxels.
+TEST(MoldRegion, PointsAtEveryDistanceFromTheSurfaceAgreeWithCgal) {
+  const Aabb b{Vec3(-310, 40, 5), Vec3(690, 840, 605)};
+  const auto region = make_mold_region(spec_of(testing::box_mesh(b.lo, b.hi)));
+  const double h = region->voxel();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double distances[] = {0.0, 0.01, 0.05, 0.1, 0.2, 0.3, 0.5,
+                              0.7, 0.86, 0.9,  1.0, 1.3, 1.8, 2.5};
+  long disagree = 0, far = 0, far_exact = 0, near_exact = 0;
+  auto probe = [&](const Vec3& p) {
+    const std::size_t before = region->exact_queries();
+    const bool fast = region->in_working_area(p);
+    const bool used_exact = region->exact_queries() != before;
+    if (fast != region->exact_in_working_area(p)) ++disagree;
+    if (std::abs(box_distance(b, p)) >= 1.8 * h) {
+      ++far;
+      far_exact += used_exact ? 1 : 0;
+    } else {
+      near_exact += used_exact ? 1 : 0;
+    }
+  };
+  for (int k = 0; k < 20000; ++k) {
+    // A point of a face, an edge or a corner, then off it in a random direction.
+    Vec3 q = b.lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(b.extent());
+    const int snapped = int(u(rng) * 3.0) + 1;  // 1 face, 2 edge, 3 corner: axes on the surface
+    for (int a = 0; a < snapped; ++a) {
+      const int axis = (k + a) % 3;
+      q[axis] = u(rng) < 0.5 ? b.lo[axis] : b.hi[axis];
+    }
+    Vec3 dir(g(rng), g(rng), g(rng));
+    dir.normalize();
+    for (double d : distances) probe(q + d * h * dir);
+  }
+  // Core's mask samples: box.lo + (i - 1/2) voxel.
+  for (int i = 0; i < 44; ++i)
+    for (int j = 0; j < 36; ++j)
+      for (int l = 0; l < 28; ++l) probe(b.lo + h * Vec3(i - 0.5, j - 0.5, l - 0.5));
+  EXPECT_EQ(disagree, 0);
+  EXPECT_GT(far, 20000);
+  EXPECT_EQ(far_exact, 0);
+  EXPECT_GT(near_exact, 1000);  // the shell near the surface really is CGAL's
+}
+
+// Two bodies 10 µm (0.4 voxel) apart: no level-set node lies in the gap, which must stay
+// outside, and points beside it must stay inside.
+TEST(MoldRegion, AGapNarrowerThanAVoxelStaysOutside) {
+  MoldSpec s = spec_of(testing::box_mesh(Vec3(0, 0, 0), Vec3(500, 400, 300)));
+  s.cavity.push_back(testing::box_mesh(Vec3(510, 0, 0), Vec3(1000, 400, 300)));
+  const auto region = make_mold_region(s);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(480.0, 530.0), y(-20.0, 420.0), z(-20.0, 320.0);
+  long disagree = 0, in_gap = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 p(x(rng), y(rng), z(rng));
+    const bool fast = region->in_working_area(p);
+    if (fast != region->exact_in_working_area(p)) ++disagree;
+    if (p.x() > 500 && p.x() < 510 && fast) ++in_gap;
+  }
+  EXPECT_EQ(disagree, 0);
+  EXPECT_EQ(in_gap, 0);
+  EXPECT_FALSE(region->in_working_area(Vec3(505, 200, 150)));
+  EXPECT_TRUE(region->in_working_area(Vec3(499, 200, 150)));
+  EXPECT_TRUE(region->in_working_area(Vec3(511, 200, 150)));
 }
 
 TEST(MoldRegion, BoxMoldMatchesTheAnalyticBoxForAnFccLattice) {
