@@ -31,8 +31,10 @@ using Side = CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>;
 using Tree = Side::AABB_tree;
 using Grid = openvdb::FloatGrid;
 
-// Half-width of the narrow bands, voxels (OpenVDB's default).
+// Half-width of the narrow bands, voxels: OpenVDB's default for tethers and the penalty grid;
+// the cavity's is its minimum (meshToVolume widens a band past 2 voxels in extra passes).
 constexpr float kHalfWidth = 3.0f;
+constexpr float kCavityHalfWidth = 2.0f;
 // Tethers: the level set's sign is trusted where |phi| > kExactBand voxels; CGAL decides inside.
 constexpr double kExactBand = 1.5;  // voxels
 // OpenVDB's meshToVolume gives a voxel the distance to every triangle within sqrt(0.75) voxels of
@@ -344,11 +346,13 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
   {
     // Points in index space. Renormalization and intersecting-voxel removal would move the
     // exact distances near the surface (they mend self-intersections; a checked body has none),
-    // and cavity_side relies on them.
+    // and cavity_side relies on them. A half-width of 2 voxels (kCavityHalfWidth) is what
+    // meshToVolume's voxelization yields without its band-widening passes, which cost ~40% of
+    // its time on a 1M-triangle mold; cavity_side needs only sqrt(0.75) voxel of it.
     for (auto& q : pts) q /= float(spec.voxel);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
     impl->cavity =
-        openvdb::tools::meshToVolume<Grid>(adapter, *xf, kHalfWidth, kHalfWidth,
+        openvdb::tools::meshToVolume<Grid>(adapter, *xf, kCavityHalfWidth, kCavityHalfWidth,
                                            openvdb::tools::DISABLE_RENORMALIZATION |
                                                openvdb::tools::DISABLE_INTERSECTING_VOXEL_REMOVAL);
   }

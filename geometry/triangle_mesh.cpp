@@ -1,5 +1,7 @@
 #include "geometry/triangle_mesh.h"
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -63,7 +65,8 @@ TriangleMesh weld_vertices(const TriangleMesh& mesh) {
     return std::array<double, 3>{mesh.vertices(i, 0) + 0.0, mesh.vertices(i, 1) + 0.0,
                                  mesh.vertices(i, 2) + 0.0};
   };
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
+  // A total order (ties broken by id), so the parallel sort gives the same result every run.
+  tbb::parallel_sort(order.begin(), order.end(), [&](int a, int b) {
     const auto ka = key(a), kb = key(b);
     return ka != kb ? ka < kb : a < b;
   });
