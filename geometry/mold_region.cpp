@@ -13,6 +13,7 @@
 #include <openvdb/tools/LevelSetMeasure.h>
 #include <openvdb/tools/MeshToVolume.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <sstream>
@@ -111,6 +112,63 @@ double volume_of(const Grid& g) {
   return openvdb::tools::levelSetVolume(g);
 }
 
+// The cavity grid's values by 8^3 block of a box of nodes: the block's leaf, or its tile value
+// where it has none. One array index instead of OpenVDB's root-to-leaf walk per lookup (most of
+// the cost of the tens of millions of mask samples). Read-only once built.
+class NodeTable {
+ public:
+  using Leaf = Grid::TreeType::LeafNodeType;
+  static constexpr int kDim = int(Leaf::DIM);  // 8
+  // The table is skipped (grid lookups instead) when it would exceed this many blocks (~100 MB).
+  static constexpr double kMaxBlocks = 8.0e6;
+
+  NodeTable() = default;
+  // Nodes lo..hi (index space, inclusive) of `grid`.
+  NodeTable(const Grid& grid, const openvdb::Coord& lo, const openvdb::Coord& hi)
+      : tree_(&grid.tree()) {
+    double blocks = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      origin_[a] = lo[a] & ~(kDim - 1);
+      dims_[std::size_t(a)] = ((hi[a] - origin_[a]) / kDim) + 1;
+      blocks *= double(dims_[std::size_t(a)]);
+    }
+    if (!(blocks <= kMaxBlocks)) return;
+    const std::size_t n = std::size_t(blocks);
+    leaves_.assign(n, nullptr);
+    tiles_.assign(n, 0.0f);
+    auto acc = grid.getConstAccessor();
+    std::size_t b = 0;
+    for (int k = 0; k < dims_[2]; ++k)
+      for (int j = 0; j < dims_[1]; ++j)
+        for (int i = 0; i < dims_[0]; ++i, ++b) {
+          const openvdb::Coord c = origin_.offsetBy(i * kDim, j * kDim, k * kDim);
+          leaves_[b] = acc.probeConstLeaf(c);
+          if (leaves_[b] == nullptr) tiles_[b] = acc.getValue(c);
+        }
+  }
+  float value(const openvdb::Coord& ijk) const {
+    if (!leaves_.empty()) {
+      const int i = (ijk.x() - origin_.x()) >> 3, j = (ijk.y() - origin_.y()) >> 3,
+                k = (ijk.z() - origin_.z()) >> 3;
+      if (i >= 0 && j >= 0 && k >= 0 && i < dims_[0] && j < dims_[1] && k < dims_[2]) {
+        const std::size_t b =
+            (std::size_t(k) * std::size_t(dims_[1]) + std::size_t(j)) * std::size_t(dims_[0]) +
+            std::size_t(i);
+        const Leaf* leaf = leaves_[b];
+        return leaf != nullptr ? leaf->getValue(ijk) : tiles_[b];
+      }
+    }
+    return tree_->getValue(ijk);
+  }
+
+ private:
+  const Grid::TreeType* tree_ = nullptr;
+  openvdb::Coord origin_;
+  std::array<int, 3> dims_{0, 0, 0};
+  std::vector<const Leaf*> leaves_;
+  std::vector<float> tiles_;
+};
+
 }  // namespace
 
 // What the level set alone says about a point.
@@ -123,6 +181,7 @@ struct MoldRegion::Impl {
   Aabb box;                    // cavity bounds, world µm
   Aabb tether_box;             // tether bounds grown by the capture distance, world µm
   Grid::Ptr cavity, tether, working;
+  NodeTable cavity_nodes;  // cavity's values, for cavity_side
   std::unique_ptr<ExactSide> cavity_exact, tether_exact;
   double working_volume = 0.0, tether_volume = 0.0;
   double tolerance =
@@ -139,14 +198,13 @@ struct MoldRegion::Impl {
     const Vec3 lo = x.array().floor();
     const Vec3 f = x - lo;
     const openvdb::Coord base(int(lo.x()), int(lo.y()), int(lo.z()));
-    auto acc = cavity->getConstUnsafeAccessor();
     const double reach = kExactReach - 2.0 * tolerance;
     // The nearest corner first: it decides almost every point away from the surface.
     const int nearest = (f.x() >= 0.5 ? 1 : 0) | (f.y() >= 0.5 ? 2 : 0) | (f.z() >= 0.5 ? 4 : 0);
     for (int k = 0; k < 8; ++k) {
       const int c = k == 0 ? nearest : (k == nearest ? 0 : k);
       const Vec3 corner(double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1));
-      const double v = double(acc.getValue(base.offsetBy(c & 1, (c >> 1) & 1, (c >> 2) & 1)));
+      const double v = double(cavity_nodes.value(base.offsetBy(c & 1, (c >> 1) & 1, (c >> 2) & 1)));
       const double bound = std::min(std::abs(v) / voxel - tolerance, reach);
       if (bound > (f - corner).norm())
         return v < 0.0 ? LevelSetSide::inside : LevelSetSide::outside;
@@ -360,6 +418,14 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
   // 2^-24 of coordinates up to `reach` voxels), distances computed in float. Four times that,
   // plus 1e-4, is ample.
   impl->tolerance = 1e-4 + 4.0 * std::ldexp(reach / spec.voxel + 2.0, -24);
+  {
+    // Every node a point of the box can need: its voxel's corners.
+    const Vec3 lo = ((impl->box.lo - impl->offset) / spec.voxel).array().floor() - 1.0;
+    const Vec3 hi = ((impl->box.hi - impl->offset) / spec.voxel).array().floor() + 2.0;
+    impl->cavity_nodes =
+        NodeTable(*impl->cavity, openvdb::Coord(int(lo.x()), int(lo.y()), int(lo.z())),
+                  openvdb::Coord(int(hi.x()), int(hi.y()), int(hi.z())));
+  }
   impl->cavity_exact = std::make_unique<ExactSide>(cavity_all, false);
 
   if (!spec.tethers.empty()) {
