@@ -184,8 +184,11 @@ struct MoldRegion::Impl {
   NodeTable cavity_nodes;  // cavity's values, for cavity_side
   std::unique_ptr<ExactSide> cavity_exact, tether_exact;
   double working_volume = 0.0, tether_volume = 0.0;
-  double tolerance =
-      1e-4;  // float round-off of the cavity level set, voxels (see make_mold_region)
+  double inv_voxel = 1.0 / 25.0;
+  // Float round-off of the cavity level set, voxels (see make_mold_region), and the distance
+  // below which its values are exact, sqrt(0.75) voxel less twice that.
+  double tolerance = 1e-4;
+  double exact_reach = kExactReach - 2e-4;
   mutable std::atomic<std::size_t> exact_queries{0};
 
   // The cavity's side from its level set, where the level set can prove it. For a grid node x
@@ -194,19 +197,18 @@ struct MoldRegion::Impl {
   // decided when one corner of its voxel is that close; the others (a shell about a quarter
   // voxel thick round the surface) are left to CGAL. Node signs are OpenVDB's.
   LevelSetSide cavity_side(const Vec3& p) const {
-    const Vec3 x = (p - offset) / voxel;
+    const Vec3 x = (p - offset) * inv_voxel;
     const Vec3 lo = x.array().floor();
     const Vec3 f = x - lo;
     const openvdb::Coord base(int(lo.x()), int(lo.y()), int(lo.z()));
-    const double reach = kExactReach - 2.0 * tolerance;
     // The nearest corner first: it decides almost every point away from the surface.
     const int nearest = (f.x() >= 0.5 ? 1 : 0) | (f.y() >= 0.5 ? 2 : 0) | (f.z() >= 0.5 ? 4 : 0);
     for (int k = 0; k < 8; ++k) {
       const int c = k == 0 ? nearest : (k == nearest ? 0 : k);
       const Vec3 corner(double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1));
       const double v = double(cavity_nodes.value(base.offsetBy(c & 1, (c >> 1) & 1, (c >> 2) & 1)));
-      const double bound = std::min(std::abs(v) / voxel - tolerance, reach);
-      if (bound > (f - corner).norm())
+      const double bound = std::min(std::abs(v) * inv_voxel - tolerance, exact_reach);
+      if (bound > 0.0 && bound * bound > (f - corner).squaredNorm())
         return v < 0.0 ? LevelSetSide::inside : LevelSetSide::outside;
     }
     return LevelSetSide::undecided;
@@ -418,6 +420,8 @@ std::unique_ptr<MoldRegion> make_mold_region(const MoldSpec& spec) {
   // 2^-24 of coordinates up to `reach` voxels), distances computed in float. Four times that,
   // plus 1e-4, is ample.
   impl->tolerance = 1e-4 + 4.0 * std::ldexp(reach / spec.voxel + 2.0, -24);
+  impl->exact_reach = kExactReach - 2.0 * impl->tolerance;
+  impl->inv_voxel = 1.0 / spec.voxel;
   {
     // Every node a point of the box can need: its voxel's corners.
     const Vec3 lo = ((impl->box.lo - impl->offset) / spec.voxel).array().floor() - 1.0;
