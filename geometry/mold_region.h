@@ -1,8 +1,10 @@
 #pragma once
 // The mold as voxel masks: the cavity and tether meshes turned into OpenVDB level sets at a
-// resolution tied to l0 (default voxel l0/4), answering core's Region questions. Where a point is
-// within ~1.5 voxels of a surface the level set's sign is not trusted and CGAL's exact
-// side-of-mesh test decides, so a lattice site's status does not depend on the voxel size.
+// resolution tied to l0 (default voxel l0/4), answering core's Region questions. The cavity's
+// level set decides a point only where its exact near-surface distances prove the side (all
+// points beyond 1.8 voxels, most beyond a quarter voxel); tethers' where |phi| > 1.5 voxels.
+// Elsewhere CGAL's exact side-of-mesh test decides, so a lattice site's status does not depend
+// on the voxel size.
 
 #include <filesystem>
 #include <memory>
