@@ -182,7 +182,10 @@ RunSummary run_in_region(const Design& design, const Region& region, const RunRe
     tension_png = encode_png(render_tension_view(model, region, st, t_cell));
   }
   TriangleMesh tissue;
-  if (request.write_mesh) tissue = tissue_surface(st.positions, model.lattice.l0);
+  if (request.write_mesh) {
+    progress.report({.stage = "tissue mesh"});
+    tissue = tissue_surface(model.lattice.reference_positions, st.positions, model.lattice.l0);
+  }
 
   // Outputs; summary.json last, so that its presence says the run completed.
   write_file_atomically(out / "cells.vtu", vtu);

@@ -8,7 +8,9 @@ add_library(condor_geometry
   load_mesh.cpp
   mold_region.cpp
   repair_mesh.cpp
+  tissue_deformation.cpp
   tissue_mesh.cpp
+  tissue_untangle.cpp
   triangle_mesh.cpp
   units.cpp
   write_mesh.cpp

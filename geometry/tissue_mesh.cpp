@@ -7,14 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <sstream>
-#include <unordered_map>
 #include <vector>
 
 #include "core/error.h"
 #include "geometry/check_mesh.h"
+#include "geometry/tissue_deformation.h"
+#include "geometry/tissue_untangle.h"
 
 namespace condor {
 namespace {
@@ -35,68 +34,16 @@ class ParticleList {
   Vec3 offset_;
 };
 
-// Median distance from a cell to its nearest neighbour, over up to ~20k sampled cells; cells are
-// binned at 1.5 l0 so that neighbours up to that distance are found. l0 when none are.
-double median_neighbour_distance(const Points& p, double l0) {
-  const Eigen::Index n = p.rows();
-  if (n < 2) return l0;
-  const double cell = 1.5 * l0;
-  const Vec3 lo = p.colwise().minCoeff().transpose();
-  auto key_of = [&](const Vec3& x) {
-    const Eigen::Vector3d f = ((x - lo) / cell).array().floor();
-    return (std::uint64_t(f.x()) << 42) | (std::uint64_t(f.y()) << 21) | std::uint64_t(f.z());
-  };
-  std::unordered_map<std::uint64_t, std::vector<Eigen::Index>> bins;
-  for (Eigen::Index i = 0; i < n; ++i) bins[key_of(p.row(i).transpose())].push_back(i);
-  const Eigen::Index stride = std::max<Eigen::Index>(1, n / 20000);
-  std::vector<double> d;
-  for (Eigen::Index i = 0; i < n; i += stride) {
-    const Vec3 x = p.row(i).transpose();
-    const Eigen::Vector3d f = ((x - lo) / cell).array().floor();
-    double best = std::numeric_limits<double>::infinity();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (f.x() + dx < 0 || f.y() + dy < 0 || f.z() + dz < 0) continue;
-          const std::uint64_t k = (std::uint64_t(f.x() + dx) << 42) |
-                                  (std::uint64_t(f.y() + dy) << 21) | std::uint64_t(f.z() + dz);
-          const auto it = bins.find(k);
-          if (it == bins.end()) continue;
-          for (Eigen::Index j : it->second)
-            if (j != i) best = std::min(best, (p.row(j).transpose() - x).squaredNorm());
-        }
-    if (std::isfinite(best) && best > 0.0) d.push_back(std::sqrt(best));
-  }
-  if (d.empty()) return l0;
-  std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
-  return d[d.size() / 2];
-}
-
-}  // namespace
-
-TriangleMesh tissue_surface(const Points& positions_um, double l0_um) {
-  return tissue_surface(positions_um, l0_um, TissueSurfaceOptions{});
-}
-
-TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurfaceOptions& o) {
-  if (positions.rows() == 0) throw InvalidInput("tissue surface: no cells");
-  if (!(l0 > 0.0) || !std::isfinite(l0)) {
-    std::ostringstream os;
-    os << "tissue surface: l0 = " << l0 << " µm: must be positive and finite";
-    throw InvalidInput(os.str());
-  }
-  if (!positions.allFinite()) throw InvalidInput("tissue surface: a cell position is not finite");
-  if (!(o.particle_radius > o.boundary_offset) || !(o.boundary_offset > 0.0) || !(o.voxel > 0.0))
-    throw InvalidInput("tissue surface: need particle_radius > boundary_offset > 0 and voxel > 0");
-  const Vec3 lo = positions.colwise().minCoeff().transpose();
-  const Vec3 hi = positions.colwise().maxCoeff().transpose();
-  // Cells packed far tighter than l0 would be a broken state; do not let them blow up the grid.
-  const double h = std::max(median_neighbour_distance(positions, l0), 0.05 * l0);
-  // Strongly contracted tissue (Delta ~ 0.8) packs cells to a fraction of l0 across their axis;
-  // a voxel tied to that spacing alone made meshes of ~10^7 triangles for a 60k-cell mold. Floor
-  // the voxel at l0 / 8 (the spheres stay >= 1 voxel in radius, ParticlesToLevelSet's minimum).
-  const double voxel = std::max(o.voxel * h, 0.125 * l0), radius = o.particle_radius * h;
-  const double erode = radius - o.boundary_offset * h;
+// Surface of the closing of the union of spheres around the reference cells, as volumeToMesh
+// meshes it: its own shared vertices (no welding by coordinates, which could join different
+// sheets that meet at one point), every shell, consistently oriented by the level set's gradient
+// (the sign of the orientation is volumeToMesh's convention, fixed later).
+TriangleMesh reference_level_set_surface(const Points& reference, double l0,
+                                         const TissueSurfaceOptions& o) {
+  const Vec3 lo = reference.colwise().minCoeff().transpose();
+  const Vec3 hi = reference.colwise().maxCoeff().transpose();
+  const double voxel = o.voxel * l0, radius = o.particle_radius * l0;
+  const double erode = radius - o.boundary_offset * l0;
   if (!((hi - lo).maxCoeff() / voxel < double(1 << 20))) {
     std::ostringstream os;
     os << "tissue surface: the cells span " << (hi - lo).maxCoeff() << " µm, too large for a "
@@ -105,7 +52,7 @@ TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurf
   }
   openvdb::initialize();
   const Vec3 offset = (0.5 * (lo + hi) / voxel).array().round() * voxel;
-  const ParticleList particles(positions, offset);
+  const ParticleList particles(reference, offset);
   auto grid = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0);
   openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
   raster.setRmin(1.0);
@@ -118,7 +65,7 @@ TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurf
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> triangles;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*sdf, points, triangles, quads, -erode, 0.0);
+  openvdb::tools::volumeToMesh(*sdf, points, triangles, quads, -erode, o.adaptivity);
 
   TriangleMesh mesh;
   mesh.vertices.resize(Eigen::Index(points.size()), 3);
@@ -140,11 +87,60 @@ TriangleMesh tissue_surface(const Points& positions, double l0, const TissueSurf
       mesh.faces.row(f++) << int(q[1]), int(q[2]), int(q[3]);
     }
   }
-  mesh = weld_vertices(mesh);
-  CONDOR_CHECK_MSG(mesh.faces.rows() > 0,
-                   "tissue surface of " << positions.rows() << " cells has no faces");
-  // volumeToMesh winds faces for its own convention; make them point out.
-  if (mesh_volume(mesh) < 0.0) mesh.faces.col(1).swap(mesh.faces.col(2));
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh tissue_surface(const Points& reference, const Points& positions, double l0) {
+  return tissue_surface(reference, positions, l0, TissueSurfaceOptions{});
+}
+
+TriangleMesh tissue_surface(const Points& reference, const Points& positions, double l0,
+                            const TissueSurfaceOptions& o, TissueSurfaceReport* report) {
+  if (reference.rows() == 0) throw InvalidInput("tissue surface: no cells");
+  if (positions.rows() != reference.rows()) {
+    std::ostringstream os;
+    os << "tissue surface: " << positions.rows() << " positions for " << reference.rows()
+       << " cells";
+    throw InvalidInput(os.str());
+  }
+  if (!(l0 > 0.0) || !std::isfinite(l0)) {
+    std::ostringstream os;
+    os << "tissue surface: l0 = " << l0 << " µm: must be positive and finite";
+    throw InvalidInput(os.str());
+  }
+  if (!reference.allFinite() || !positions.allFinite())
+    throw InvalidInput("tissue surface: a cell position is not finite");
+  if (!(o.particle_radius > o.boundary_offset) || !(o.boundary_offset > 0.0) || !(o.voxel > 0.0) ||
+      !(o.adaptivity >= 0.0 && o.adaptivity <= 1.0))
+    throw InvalidInput(
+        "tissue surface: need particle_radius > boundary_offset > 0, voxel > 0 and adaptivity in "
+        "[0, 1]");
+
+  // Enclosed voids need no step of their own: levelSetRebuild re-signs the distance field with
+  // meshToVolume, whose flood fill from the grid's boundary marks whatever it cannot reach as
+  // inside, so cells missing from the middle of the cast leave no inner shell (the void is
+  // tissue: SPEC §3, one closed body; tested). What remains is one shell per connected piece of
+  // cast gel; every piece is kept, however small: no tissue is dropped silently.
+  std::vector<TriangleMesh> kept = split_bodies(reference_level_set_surface(reference, l0, o));
+  CONDOR_CHECK_MSG(!kept.empty(), "tissue surface of " << reference.rows() << " cells is empty");
+  // volumeToMesh winds faces for its own convention; the orientation that gives the largest
+  // shell a positive volume points out.
+  double largest = 0.0;
+  for (const TriangleMesh& shell : kept) {
+    const double v = mesh_volume(shell);
+    if (std::abs(v) > std::abs(largest)) largest = v;
+  }
+  TissueSurfaceReport r;
+  r.bodies = kept.size();
+  TriangleMesh mesh = merge_meshes(kept);
+  mesh.vertices = deformed_positions(mesh.vertices, reference, positions, l0);
+  if (largest < 0.0) mesh.faces.col(1).swap(mesh.faces.col(2));
+  const UntangleReport untangled = smooth_self_intersections(mesh);
+  r.folded_pairs = untangled.intersecting_pairs;
+  r.remaining_pairs = untangled.remaining_pairs;
+  if (report) *report = r;
   return mesh;
 }
 

@@ -1,30 +1,49 @@
 #pragma once
-// The predicted tissue as a surface: cell positions -> OpenVDB particles-to-level-set -> a
-// morphological closing (dilate to fill the lattice's holes, erode back to the tissue boundary)
-// -> volume-to-mesh. The result is closed and manifold and encloses about the cells' volume.
+// The predicted tissue as a surface. The solid is built where the lattice is regular, around the
+// cast (reference) cell positions: OpenVDB particles-to-level-set of spheres, a morphological
+// closing (dilate to fill the lattice's holes, erode back to the tissue boundary), volume-to-mesh;
+// enclosed voids are filled. That surface is then carried onto the contracted tissue by the
+// cells' local affine deformation (tissue_deformation.h). So the mesh resolution is tied to l0,
+// not to the contracted spacing, anisotropic contraction opens no holes, and the result is one
+// closed, manifold body per connected piece of cast gel.
+
+#include <cstddef>
 
 #include "core/types.h"
 #include "geometry/triangle_mesh.h"
 
 namespace condor {
 
-/// Lengths in units of h, the median nearest-neighbour distance of the cells (l0 when the tissue
-/// is undeformed), so that contracted tissue gets the same surface as uncontracted tissue.
+/// Lengths in units of l0.
 struct TissueSurfaceOptions {
-  double particle_radius = 1.0;  ///< spheres of radius R = this * h fill every FCC hole (> 0.71)
-  /// The erosion stops this * h short of the dilation. Calibrated so that an undeformed box of
+  double particle_radius = 1.0;  ///< spheres of radius R = this * l0 fill every FCC hole (> 0.71)
+  /// The erosion stops this * l0 short of the dilation. Calibrated so that an undeformed box of
   /// cells encloses cells * l0^3/sqrt(2); the tests then find cylinders and deformed lattices
   /// within 2% of core's cell volumes. (Half the FCC (100) spacing, 0.354, would be the answer
   /// for a flat surface; eroding the bumpy union of spheres moves further in.)
   double boundary_offset = 0.48;
-  double voxel = 0.2;  ///< voxel edge of the level set, * h
+  double voxel = 0.2;  ///< voxel edge of the level set, * l0
+  /// OpenVDB volumeToMesh adaptivity in [0, 1]: merges voxels where the surface is flat (the
+  /// cast's planar faces). Pillar mold at Delta 0.8: 0 -> 776k triangles (39 MB STL), 0.2 ->
+  /// 148k (7.4 MB), both closed and manifold, volume within 0.3% of the cells'.
+  double adaptivity = 0.2;
 };
 
-/// Closed, outward-oriented surface of the tissue formed by cells at `positions_um` (#cells by 3,
-/// µm) cast at spacing l0_um. Throws InvalidInput for no cells, a non-finite position, l0 not
-/// positive, or a tissue too large for the level set at this resolution.
-TriangleMesh tissue_surface(const Points& positions_um, double l0_um);
-TriangleMesh tissue_surface(const Points& positions_um, double l0_um,
-                            const TissueSurfaceOptions& options);
+/// What tissue_surface built, for progress lines and reports.
+struct TissueSurfaceReport {
+  std::size_t bodies = 0;  ///< separate pieces of tissue (connected pieces of the cast)
+  /// Pairs of crossing faces where the surface folded with tangled cells (tissue_untangle.h),
+  /// before and after smoothing them away.
+  std::size_t folded_pairs = 0, remaining_pairs = 0;
+};
+
+/// Closed, outward-oriented, manifold surface of the tissue whose cells were cast at
+/// `reference_um` (#cells by 3, µm, spacing l0_um) and are now at `positions_um` (same rows).
+/// Throws InvalidInput for no cells, different row counts, a non-finite position, l0 not
+/// positive, or a cast too large for the level set at this resolution.
+TriangleMesh tissue_surface(const Points& reference_um, const Points& positions_um, double l0_um);
+TriangleMesh tissue_surface(const Points& reference_um, const Points& positions_um, double l0_um,
+                            const TissueSurfaceOptions& options,
+                            TissueSurfaceReport* report = nullptr);
 
 }  // namespace condor

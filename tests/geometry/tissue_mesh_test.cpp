@@ -2,52 +2,201 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+#include <vector>
+
 #include "core/analytic_region.h"
 #include "core/deformation.h"
 #include "core/error.h"
 #include "core/lattice.h"
 #include "geometry/check_mesh.h"
+#include "geometry/load_mesh.h"
+#include "geometry/tissue_deformation.h"
+#include "geometry/tissue_untangle.h"
+#include "geometry/write_mesh.h"
+
+#include "tests/geometry/test_meshes.h"
 
 namespace condor {
 namespace {
 
-// Issue 5: the tissue surface is closed, manifold, outward (passes the CGAL checks) and encloses
-// within 5% of the cells' volume, sum_i v0 det F_i (core's cell_volumes), deformed or not.
-void expect_surface_matches_cells(const Lattice& lattice, const Points& positions) {
-  const TriangleMesh surface = tissue_surface(positions, lattice.l0);
-  const MeshCheck c = check_mesh(surface);
-  EXPECT_TRUE(c.sound()) << c.problems();
+// Every body of `surface` passes the CGAL checks; returns how many bodies there are.
+std::size_t expect_sound_bodies(const TriangleMesh& surface) {
+  const std::vector<TriangleMesh> bodies = split_bodies(surface);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const MeshCheck c = check_mesh(bodies[b]);
+    EXPECT_TRUE(c.sound()) << "body " << b + 1 << " of " << bodies.size() << ": " << c.problems();
+  }
+  return bodies.size();
+}
+
+// Issue 5/6: the tissue surface is one closed, manifold, outward body (passes the CGAL checks)
+// and encloses within 5% of the cells' volume, sum_i v0 det F_i (core's cell_volumes), deformed
+// or not.
+void expect_one_body_matching_cells(const Lattice& lattice, const Points& positions) {
+  const TriangleMesh surface = tissue_surface(lattice.reference_positions, positions, lattice.l0);
+  EXPECT_EQ(expect_sound_bodies(surface), 1u);
   const double cells = cell_volumes(lattice, positions).sum();
-  EXPECT_NEAR(c.volume, cells, 0.05 * cells) << "ratio " << c.volume / cells;
+  const double volume = mesh_volume(surface);
+  EXPECT_NEAR(volume, cells, 0.05 * cells) << "ratio " << volume / cells;
+}
+
+Lattice box_lattice(const Vec3& size) {
+  return build_fcc_lattice(BoxRegion(Aabb{Vec3(0, 0, 0), size}), LatticeParams{});
 }
 
 TEST(TissueSurface, BoxOfCellsUndeformedAndDeformed) {
-  const BoxRegion box(Aabb{Vec3(0, 0, 0), Vec3(1500, 1000, 600)});
-  const Lattice lattice = build_fcc_lattice(box, LatticeParams{});
+  const Lattice lattice = box_lattice(Vec3(1500, 1000, 600));
   ASSERT_GT(lattice.cells(), 1000u);
-  expect_surface_matches_cells(lattice, lattice.reference_positions);
+  expect_one_body_matching_cells(lattice, lattice.reference_positions);
   // Uniform contraction by 30% in every direction.
-  expect_surface_matches_cells(lattice, Points(0.7 * lattice.reference_positions));
+  expect_one_body_matching_cells(lattice, Points(0.7 * lattice.reference_positions));
   // Anisotropic: 40% narrower in x, 10% taller in z, sheared in y.
   Points sheared = lattice.reference_positions;
   sheared.col(0) *= 0.6;
   sheared.col(2) *= 1.1;
   sheared.col(1) += 0.2 * sheared.col(2);
-  expect_surface_matches_cells(lattice, sheared);
+  expect_one_body_matching_cells(lattice, sheared);
+}
+
+// Strong anisotropic contraction (the pillar mold at Delta 0.8 contracts its thin axis far more):
+// spheres sized by the contracted spacing left tunnels and voids through such a lattice (6432
+// shells for the full pillar), and spheres sized for the long axis would swell the thin one.
+TEST(TissueSurface, StronglyAnisotropicContractionIsOneBodyOfTheCellsVolume) {
+  const Lattice lattice = box_lattice(Vec3(1500, 1000, 600));
+  Points flat = lattice.reference_positions;
+  flat.col(2) *= 0.3;  // 0.3 in one axis, 1.0 in the others
+  expect_one_body_matching_cells(lattice, flat);
+  Points needle = lattice.reference_positions;
+  needle.col(0) *= 0.3;  // and the reverse: 0.3 in two axes, 1.0 in the third
+  needle.col(1) *= 0.3;
+  expect_one_body_matching_cells(lattice, needle);
+}
+
+// A void of the level set that does not reach the outside is tissue: the surface is the
+// tissue's outer boundary only (SPEC §3: one closed body), so cells missing from the middle of
+// the cast (a ball of radius 3 l0, 4 l0 below the surface) leave no inner shell.
+TEST(TissueSurface, InteriorHoleOfMissingCellsIsFilled) {
+  const Lattice lattice = box_lattice(Vec3(1500, 1500, 1500));
+  const Vec3 centre = lattice.reference_positions.colwise().mean().transpose();
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < lattice.reference_positions.rows(); ++i)
+    if ((lattice.reference_positions.row(i).transpose() - centre).norm() > 300.0) kept.push_back(i);
+  const Eigen::Index missing = lattice.reference_positions.rows() - Eigen::Index(kept.size());
+  ASSERT_GT(missing, 50);
+  Points reference(Eigen::Index(kept.size()), 3);
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    reference.row(Eigen::Index(k)) = lattice.reference_positions.row(kept[k]);
+  for (const double s : {1.0, 0.7}) {
+    const Points positions = s * reference;
+    const TriangleMesh surface = tissue_surface(reference, positions, lattice.l0);
+    EXPECT_EQ(expect_sound_bodies(surface), 1u) << "scale " << s;
+    // The filled void counts: the volume is that of the full lattice, missing cells included.
+    const double full = s * s * s * double(lattice.cells()) * lattice.volume_per_site();
+    EXPECT_NEAR(mesh_volume(surface), full, 0.05 * full) << "scale " << s;
+  }
+}
+
+// Tissue that is genuinely in separate pieces keeps every piece.
+TEST(TissueSurface, TwoSeparateClustersAreTwoBodies) {
+  const Lattice lattice = box_lattice(Vec3(600, 600, 400));
+  const Eigen::Index n = lattice.reference_positions.rows();
+  Points reference(2 * n, 3);
+  reference.topRows(n) = lattice.reference_positions;
+  reference.bottomRows(n) = lattice.reference_positions.rowwise() + Eigen::RowVector3d(2000, 0, 0);
+  Points positions = 0.8 * reference;
+  TissueSurfaceReport report;
+  const TriangleMesh surface =
+      tissue_surface(reference, positions, lattice.l0, TissueSurfaceOptions{}, &report);
+  EXPECT_EQ(report.bodies, 2u);
+  EXPECT_EQ(expect_sound_bodies(surface), 2u);
+  const double cells = 2.0 * cell_volumes(lattice, Points(0.8 * lattice.reference_positions)).sum();
+  EXPECT_NEAR(mesh_volume(surface), cells, 0.05 * cells);
 }
 
 TEST(TissueSurface, CylinderOfCells) {
   const CylinderRegion well(1000.0, 300.0);
   const Lattice lattice = build_fcc_lattice(well, LatticeParams{});
-  expect_surface_matches_cells(lattice, lattice.reference_positions);
+  expect_one_body_matching_cells(lattice, lattice.reference_positions);
+}
+
+// Written as STL (float coordinates, no connectivity) and read back the way any CAD tool does
+// (vertices welded by coordinates): still one sound body, in the design's units.
+TEST(TissueSurface, SurvivesTheStlRoundTrip) {
+  const Lattice lattice = box_lattice(Vec3(1500, 1000, 600));
+  Points positions = lattice.reference_positions;
+  positions.col(2) *= 0.3;
+  positions.col(0) *= 0.7;
+  const TriangleMesh surface = tissue_surface(lattice.reference_positions, positions, lattice.l0);
+  testing::TempDir dir;
+  write_mesh(surface, dir / "tissue.stl", "stl", 1000.0);  // mm
+  const std::vector<TriangleMesh> back = load_mesh_bodies(dir / "tissue.stl", 1000.0);
+  ASSERT_EQ(back.size(), 1u);
+  const MeshCheck c = check_mesh(back[0]);
+  EXPECT_TRUE(c.sound()) << c.problems();
+  EXPECT_EQ(c.faces, std::size_t(surface.faces.rows()));
+}
+
+// The map that carries the reference surface onto the tissue reproduces an affine deformation of
+// the cells exactly, also at points just outside the outermost cells (where the surface lies).
+TEST(DeformedPositions, ReproducesAnAffineDeformation) {
+  const Lattice lattice = box_lattice(Vec3(800, 600, 500));
+  Eigen::Matrix3d F;
+  F << 0.3, 0.1, 0.0, -0.05, 0.9, 0.2, 0.0, 0.0, 0.5;
+  const Eigen::RowVector3d t(120.0, -40.0, 7.0);
+  const Points current = (lattice.reference_positions * F.transpose()).rowwise() + t;
+  // Points within 0.6 l0 of a cell: where the surface lies (at most R - erode = 0.52 l0 out).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Points at(500, 3);
+  for (Eigen::Index i = 0; i < at.rows(); ++i) {
+    Vec3 d(u(rng), u(rng), u(rng));
+    d *= 0.6 * lattice.l0 * std::abs(u(rng)) / d.norm();
+    at.row(i) = lattice.reference_positions.row((i * 37) % lattice.reference_positions.rows()) +
+                d.transpose();
+  }
+  const Points mapped = deformed_positions(at, lattice.reference_positions, current, lattice.l0);
+  const Points expected = (at * F.transpose()).rowwise() + t;
+  EXPECT_LT((mapped - expected).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// A fold (one vertex of a sphere pulled through to beyond the far side, as tangled cells drag
+// the surface) is smoothed away locally: the surface no longer crosses itself, and the equator,
+// far from both ends of the fold, has not moved.
+TEST(SmoothSelfIntersections, OpensAFoldAndLeavesTheRestAlone) {
+  TriangleMesh sphere = testing::sphere_mesh(Vec3(0, 0, 0), 100.0, 12);
+  ASSERT_TRUE(check_mesh(sphere).sound());
+  const TriangleMesh before = sphere;
+  Eigen::Index pulled = -1;  // a vertex of the first ring below the north pole
+  for (Eigen::Index v = 0; v < sphere.vertices.rows() && pulled < 0; ++v)
+    if (sphere.vertices(v, 2) > 90.0 && sphere.vertices(v, 2) < 99.0) pulled = v;
+  ASSERT_GE(pulled, 0);
+  sphere.vertices(pulled, 2) = -150.0;
+  ASSERT_GT(check_mesh(sphere).self_intersections, 0u);
+  const UntangleReport r = smooth_self_intersections(sphere);
+  EXPECT_GT(r.intersecting_pairs, 0u);
+  EXPECT_EQ(r.remaining_pairs, 0u);
+  const MeshCheck c = check_mesh(sphere);
+  EXPECT_TRUE(c.sound()) << c.problems();
+  int equator = 0;
+  for (Eigen::Index v = 0; v < sphere.vertices.rows(); ++v) {
+    if (std::abs(before.vertices(v, 2)) < 1.0) {
+      ++equator;
+      EXPECT_EQ(sphere.vertices.row(v), before.vertices.row(v)) << v;
+    }
+  }
+  EXPECT_EQ(equator, 24);
 }
 
 TEST(TissueSurface, BadInput) {
-  EXPECT_THROW(tissue_surface(Points(0, 3), 100.0), InvalidInput);
+  EXPECT_THROW(tissue_surface(Points(0, 3), Points(0, 3), 100.0), InvalidInput);
   Points p = Points::Zero(4, 3);
-  EXPECT_THROW(tissue_surface(p, 0.0), InvalidInput);
-  p(2, 1) = std::nan("");
-  EXPECT_THROW(tissue_surface(p, 100.0), InvalidInput);
+  EXPECT_THROW(tissue_surface(p, p, 0.0), InvalidInput);
+  EXPECT_THROW(tissue_surface(p, Points::Zero(3, 3), 100.0), InvalidInput);
+  Points q = p;
+  q(2, 1) = std::nan("");
+  EXPECT_THROW(tissue_surface(p, q, 100.0), InvalidInput);
+  EXPECT_THROW(tissue_surface(q, p, 100.0), InvalidInput);
 }
 
 }  // namespace
