@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/contraction.h"
@@ -184,7 +185,14 @@ RunSummary run_in_region(const Design& design, const Region& region, const RunRe
   TriangleMesh tissue;
   if (request.write_mesh) {
     progress.report({.stage = "tissue mesh"});
+    const auto t_mesh = Clock::now();
     tissue = tissue_surface(model.lattice.reference_positions, st.positions, model.lattice.l0);
+    // The export's cost on its own line: it was minutes for large molds once.
+    char done[96];
+    std::snprintf(done, sizeof done, "tissue mesh: %lld triangles in %.1f s",
+                  static_cast<long long>(tissue.faces.rows()),
+                  std::chrono::duration<double>(Clock::now() - t_mesh).count());
+    progress.report({.stage = done});
   }
 
   // Outputs; summary.json last, so that its presence says the run completed.

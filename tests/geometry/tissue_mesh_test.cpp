@@ -75,13 +75,13 @@ TEST(TissueSurface, StronglyAnisotropicContractionIsOneBodyOfTheCellsVolume) {
 
 // A void of the level set that does not reach the outside is tissue: the surface is the
 // tissue's outer boundary only (SPEC §3: one closed body), so cells missing from the middle of
-// the cast (a ball of radius 3 l0, 4 l0 below the surface) leave no inner shell.
+// the cast (a ball of radius 2.5 l0, 3.5 l0 below the surface) leave no inner shell.
 TEST(TissueSurface, InteriorHoleOfMissingCellsIsFilled) {
-  const Lattice lattice = box_lattice(Vec3(1500, 1500, 1500));
+  const Lattice lattice = box_lattice(Vec3(1200, 1200, 1200));
   const Vec3 centre = lattice.reference_positions.colwise().mean().transpose();
   std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < lattice.reference_positions.rows(); ++i)
-    if ((lattice.reference_positions.row(i).transpose() - centre).norm() > 300.0) kept.push_back(i);
+    if ((lattice.reference_positions.row(i).transpose() - centre).norm() > 250.0) kept.push_back(i);
   const Eigen::Index missing = lattice.reference_positions.rows() - Eigen::Index(kept.size());
   ASSERT_GT(missing, 50);
   Points reference(Eigen::Index(kept.size()), 3);
