@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev libpng-dev
   libopenmpi-dev openmpi-bin
-  python3 python3-numpy python3-meshio
+  python3 python3-numpy python3-meshio python3-matplotlib
 )
 
 missing=()

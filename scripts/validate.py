@@ -147,7 +147,6 @@ def monotone(values):
 
 
 def numbers(work, quick):
-    k = 3.0 if quick else 1.0
     wd = [0.25, 0.65, 0.95] if quick else WELL_DELTAS
     N = {"quick": quick}
     w96 = well_numbers(work, "well96", wd)
@@ -173,7 +172,7 @@ def numbers(work, quick):
             continue
         s, c = vm.read_run(os.path.join(work, rid))
         m = vm.ishape_metrics(c, s["l0_um"])
-        m.update({"delta": d, "width_center_summary": s["contraction"]["width_center"],
+        m.update({"delta": d, "l0_um": s["l0_um"], "width_center_summary": s["contraction"]["width_center"],
                   "cells": s["cells"], "energy": s["energy"], "runtime_s": s["runtime_seconds"],
                   "alignment_score": s["scores"]["alignment"]})
         ish.append(m)
@@ -284,6 +283,38 @@ def figures(work, docs, N, quick):
         save(fig, name)
 
     sel = [0.25, 0.65, 0.95] if quick else [0.25, 0.45, 0.65, 0.95]
+
+    def domain_view(prefix, name, title):
+        """Top view with the full in-plane angle phi in [0, 180) on a cyclic colour map (the tool's
+        orientation.png colours the angle to the x axis, 0..90 degrees, so +45 and -45 degree
+        domains look the same), faded by the out-of-plane part (white: cell along z)."""
+        present = [d for d in sel if exists(work, f"{prefix}-d{d:g}")]
+        if not present:
+            return
+        fig, axes = plt.subplots(1, len(present), figsize=(3.6 * len(present), 3.8), squeeze=False)
+        for a, d in zip(axes[0], present):
+            _, c = vm.read_run(os.path.join(work, f"{prefix}-d{d:g}"))
+            order = np.argsort(c["x"][:, 2])
+            x, sv = c["x"][order] / 1000, c["s"][order]
+            phi = np.mod(np.degrees(np.arctan2(sv[:, 1], sv[:, 0])), 180.0)
+            rgba = plt.get_cmap("hsv")(phi / 180.0)
+            inplane = np.hypot(sv[:, 0], sv[:, 1])
+            rgba[:, :3] = rgba[:, :3] * inplane[:, None] + (1 - inplane[:, None])
+            a.scatter(x[:, 0], x[:, 1], c=rgba, s=1.2, lw=0)
+            r0 = np.max(np.hypot(c["x0"][:, 0], c["x0"][:, 1])) / 1000
+            t = np.linspace(0, 2 * np.pi, 200)
+            a.plot(r0 * np.cos(t), r0 * np.sin(t), "k", lw=0.6)
+            a.set_aspect("equal")
+            a.set_title(f"Δ = {d:g}", fontsize=9)
+            a.set_xticks([])
+            a.set_yticks([])
+        sm = plt.cm.ScalarMappable(cmap="hsv", norm=plt.Normalize(0, 180))
+        fig.colorbar(sm, ax=axes[0].tolist(), shrink=0.8, label="in-plane angle φ (deg), white = along z")
+        fig.suptitle(title + (" [QUICK]" if quick else ""), fontsize=10)
+        save(fig, name)
+
+    domain_view("well96", "well96_domains.png", "96-well: in-plane orientation angle, top view (cast rim black)")
+    domain_view("well24", "well24_domains.png", f"24-well (l0 = {WELL24_L0:g} µm): in-plane orientation angle, top view")
     montage([f"well96-d{d:g}" for d in sel], [f"Δ = {d:g}" for d in sel], "orientation.png",
             "well96_orientation.png", 2, "96-well: cell orientation, top view (angle to x)", (4.2, 4.2))
     montage([f"well24-d{d:g}" for d in sel], [f"Δ = {d:g}" for d in sel], "orientation.png",
@@ -298,6 +329,61 @@ def figures(work, docs, N, quick):
         if os.path.isfile(src):
             shutil.copyfile(src, os.path.join(docs, "pillar_" + png))
             made.append("pillar_" + png)
+
+    def tension_map(ax, c, title, outline, grey=None):
+        """Top view of T_bar over the cells not held by a tether (held cells grey), the colour
+        range the 2nd..98th percentile of the free cells: the tool's tension.png spans all cells,
+        and the held shells (T_bar ~5) then wash out the rest."""
+        order = np.argsort(c["x"][:, 2])
+        g = c["fixed"] if grey is None else (c["fixed"] | grey)
+        x, f, t = c["x"][order] / 1000, g[order], c["t"][order]
+        lo, hi = np.percentile(t[~f], [2, 98])
+        sc = ax.scatter(x[~f, 0], x[~f, 1], c=t[~f], s=1.5, cmap="hot", vmin=lo, vmax=hi, lw=0)
+        ax.scatter(x[f, 0], x[f, 1], s=1.5, color="0.6", lw=0)
+        ax.plot(*outline, color="k", lw=0.6)
+        ax.set_aspect("equal")
+        ax.set_title(title, fontsize=9)
+        plt.colorbar(sc, ax=ax, shrink=0.7, label="T̄ (coloured cells)")
+
+    pillar_outline = ([-5, 5, 5, -5, -5], [-2.5, -2.5, 2.5, 2.5, -2.5])
+    ishape_outline = ([-5.5, -4, -4, 4, 4, 5.5, 5.5, 4, 4, -4, -4, -5.5, -5.5],
+                      [-3, -3, -1.5, -1.5, -3, -3, 3, 3, 1.5, 1.5, 3, 3, -3])
+    if exists(work, "pillar-s1"):
+        _, c = vm.read_run(os.path.join(work, "pillar-s1"))
+        fig, ax = plt.subplots(figsize=(7, 3.6))
+        tension_map(ax, c, "Pillar mold, Δ = 0.8: T̄ of the free cells (held cells grey)", pillar_outline)
+        save(fig, "pillar_tension_free.png")
+        fig, ax = plt.subplots(figsize=(7, 3.6))
+        tension_map(ax, c, "Pillar mold, Δ = 0.8: T̄ beyond 300 µm of the pillars (nearer cells grey)",
+                    pillar_outline, vm.distance_to_pillars(c["x0"]) <= 300.0)
+        save(fig, "pillar_tension_beyond_shell.png")
+    present = [d for d in ISHAPE_DELTAS if exists(work, f"ishape-d{d:g}")]
+    if present:
+        for shell, name, what in ((None, "ishape_tension_free.png", "clamped cells grey"),
+                                  (300.0, "ishape_tension_beyond_shell.png",
+                                   "clamped cells and the free cells within 300 µm of a clamp grey")):
+            fig, axes = plt.subplots(2, 2, figsize=(11, 6), squeeze=False)
+            for a in axes.flat:
+                a.axis("off")
+            for a, d in zip(axes.flat, present):
+                a.axis("on")
+                _, c = vm.read_run(os.path.join(work, f"ishape-d{d:g}"))
+                grey = None if shell is None else vm.distance_to_clamps(c["x0"]) <= shell
+                tension_map(a, c, f"Δ = {d:g}", ishape_outline, grey)
+            fig.suptitle(f"I-shaped clamp: T̄, colour range from the coloured cells ({what})"
+                         + (" [QUICK]" if quick else ""), fontsize=10)
+            save(fig, name)
+        # Width along the strip.
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        for d in present:
+            s_, c = vm.read_run(os.path.join(work, f"ishape-d{d:g}"))
+            xs = np.arange(-5500.0, 5501.0, s_["l0_um"])
+            ax.plot(xs / 1000, vm.width_profile(c, xs, s_["l0_um"] / 2) / 1000, label=f"Δ = {d:g}")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("tissue width (mm)")
+        ax.legend(fontsize=8)
+        ax.set_title("I-shaped clamp: width along the long axis (cast strip 3 mm, end bars 6 mm)", fontsize=9)
+        save(fig, "ishape_width_profile.png")
 
     # I-shape width contraction vs Delta.
     if N["ishape"]:
@@ -389,6 +475,91 @@ def figures(work, docs, N, quick):
     return made
 
 
+def markdown(N):
+    """The doc's tables, from the numbers (docs/validation/numbers.md)."""
+    L = ["# Numbers of docs/validation.md (written by scripts/validate.py)", ""]
+    if N["quick"]:
+        L += ["**QUICK smoke run: coarse lattices, not the doc's numbers.**", ""]
+    for name, title in (("well96", "96-well"), ("well24", "24-well")):
+        rows = N[name]
+        if not rows:
+            continue
+        L += [f"## {title}: l0 = {rows[0]['l0_um']:g} µm, {rows[0]['cells']} cells, fast preset, seed 1", "",
+              "| Δ | Δr/r0 (summary.json) | 1 - r_rms/r0_rms (cells.vtu) | in-plane order | E (κ µm²) | run (s) |",
+              "| --- | --- | --- | --- | --- | --- |"]
+        L += [f"| {r['delta']:g} | {r['radial']:.4f} | {r['rms_radius']:.4f} | {r['in_plane_order']:.3f} | "
+              f"{r['energy']:.6g} | {r['runtime_s']:.0f} |" for r in rows]
+        L += ["", f"monotonic: {N[name + '_monotonic']}", ""]
+    if N.get("well24_minus_well96_max_abs") is not None:
+        L += [f"max |24-well - 96-well| over the common Δ: {N['well24_minus_well96_max_abs']:.4f}", ""]
+    if N["well_checks"]:
+        L += ["## Well checks: seed, lattice, preset", "",
+              "| run | Δ | l0 (µm) | cells | seed | preset | Δr/r0 | E (κ µm²) | trial moves | run (s) |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        L += [f"| {c['id']} | {c['delta']:g} | {c['l0_um']:g} | {c['cells']} | {c['seed']} | {c['preset']} | "
+              f"{c['radial']:.4f} | {c['energy']:.6g} | {c['trial_moves']:.3g} | {c['runtime_s']:.0f} |"
+              for c in sorted(N["well_checks"], key=lambda c: (c["delta"], c["id"]))]
+        L += [""]
+    if N["ishape"]:
+        L += [f"## I-shaped clamp, l0 = {N['ishape'][0]['l0_um']:g} µm, fast preset, seed 1", "",
+              "| Δ | cells | width contraction at x = 0 | at x = ±2 mm | at x = ±3.5 mm | order about x, abs(x) < 4/3 mm | "
+              "T̄ ends / strip (all) | (free cells) | (beyond 300 µm of clamps) | run (s) |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        L += [f"| {r['delta']:g} | {r['cells']} | {r['width_contraction_centre']:.4f} | {r['width_contraction_x2mm']:.4f} | "
+              f"{r['width_contraction_x3.5mm']:.4f} | {r['centre_order_x']:.4f} | "
+              f"{r['tension_ends_over_strip']:.2f} | {r['tension_ends_free_over_strip']:.2f} | "
+              f"{r['tension_ends_beyond_shell_over_strip']:.2f} | {r['runtime_s']:.0f} |"
+              for r in N["ishape"]]
+        L += [""]
+    if N["pillar"]:
+        keys = [("cells", "cells", "{}"), ("energy", "E (κ µm²)", "{:.6g}"),
+                ("width_centre_um", "width at centre (µm)", "{:.0f}"),
+                ("width_pillars_um", "width at pillar line (µm)", "{:.0f}"),
+                ("bow_tie_ratio", "bow tie: centre / pillar-line width", "{:.3f}"),
+                ("width_center_summary", "summary width contraction", "{:.3f}"),
+                ("centre_order_x", "centre: order about x", "{:.3f}"),
+                ("between_order_y", "between pillars: order about y", "{:.3f}"),
+                ("between_order_x", "between pillars: order about x", "{:.3f}"),
+                ("centre_S", "centre: order magnitude S", "{:.3f}"),
+                ("triangle_S", "triangle: order magnitude S", "{:.3f}"),
+                ("centre_in_plane_order", "centre: in-plane order", "{:.3f}"),
+                ("triangle_in_plane_order", "triangle: in-plane order", "{:.3f}"),
+                ("tension_mean", "T̄ mean, all cells", "{:.3f}"),
+                ("tension_fixed", "T̄ mean, held cells", "{:.3f}"),
+                ("tension_free_mean", "T̄ mean, free cells", "{:.3f}"),
+                ("tension_free_shell_300um", "T̄ free cells within 300 µm of a pillar", "{:.3f}"),
+                ("tension_between_over_mean", "T̄ between / mean (all cells)", "{:.3f}"),
+                ("tension_between_free_over_free_mean", "T̄ between / mean (free cells)", "{:.3f}"),
+                ("tension_between_core_over_free_mean", "T̄ between, > 300 µm from pillars / free mean", "{:.3f}"),
+                ("tension_triangle_over_free_mean", "T̄ triangle / free mean", "{:.3f}"),
+                ("tension_centre_over_free_mean", "T̄ centre / free mean", "{:.3f}"),
+                ("runtime_s", "run (s)", "{:.0f}")]
+        L += ["## Pillar mold, Δ = 0.8", "",
+              "| | " + " | ".join(f"{p['id']} ({p['preset']}, l0 {p['l0_um']:g})" for p in N["pillar"]) + " |",
+              "| --- |" + " --- |" * len(N["pillar"])]
+        for k, lab, fmt in keys:
+            L.append(f"| {lab} | " + " | ".join(fmt.format(p[k]) for p in N["pillar"]) + " |")
+        L += [""]
+    cal = N["calibration"]
+    if "table" in cal:
+        L += ["## Calibration: Δ(ρ) = 1 - (1/2)^(ρ/ρ0') with the paper's ρ0', and the 96-well curve's Δr/r0", "",
+              "| ρ (cells/ml) | C6 Δ [95% CI] | C6 Δr/r0 | astrocytes Δ [95% CI] | astrocytes Δr/r0 |",
+              "| --- | --- | --- | --- | --- |"]
+        for row in cal["table"]:
+            c6, a = row["C6"], row["astrocytes"]
+            L.append(f"| {row['density']:.3g} | {c6['delta']:.3f} [{c6['delta_ci'][0]:.3f}, {c6['delta_ci'][1]:.3f}] | "
+                     f"{c6['radial']:.3f}{' (beyond curve)' if c6['beyond_curve'] else ''} | "
+                     f"{a['delta']:.3f} [{a['delta_ci'][0]:.3f}, {a['delta_ci'][1]:.3f}] | "
+                     f"{a['radial']:.3f}{' (beyond curve)' if a['beyond_curve'] else ''} |")
+        L += ["", f"C6 at 4e6 cells/ml by the equation: Δ = {cal['c6_4e6_delta_equation']:.4f}", ""]
+    if N.get("timings"):
+        L += ["## Run times", "", "| run | wall (s) | CPU (s) | load (1 min) |", "| --- | --- | --- | --- |"]
+        L += [f"| {t['id']} | {t['wall_s']:.0f} | {t['cpu_s']:.0f} | {t['load1']:.2f} |" for t in N["timings"]]
+        L += ["", f"total: {sum(t['wall_s'] for t in N['timings']):.0f} s wall, "
+              f"{sum(t['cpu_s'] for t in N['timings']):.0f} s CPU", ""]
+    return "\n".join(L) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--condor")
@@ -428,7 +599,9 @@ def main():
     made = figures(a.work, a.docs, N, a.quick)
     with open(os.path.join(a.docs, "numbers.json"), "w") as f:
         json.dump(N, f, indent=1)
-    print(f"figures: {', '.join(made)}; numbers: {os.path.join(a.docs, 'numbers.json')}")
+    with open(os.path.join(a.docs, "numbers.md"), "w") as f:
+        f.write(markdown(N))
+    print(f"figures: {', '.join(made)}; numbers: {os.path.join(a.docs, 'numbers.json')}, numbers.md")
     print(f"validate.py: runs took {wall:.0f} s wall, {cpu:.0f} s CPU (children); "
           f"total of all logged runs {sum(r['wall_s'] for r in log):.0f} s wall, "
           f"{sum(r['cpu_s'] for r in log):.0f} s CPU; load now {os.getloadavg()[0]:.2f}")

@@ -55,10 +55,14 @@ CENTRE_ORDER_MIN = 0.8
 # 0.435, 0.440, 0.436, 0.442 (sd 0.004); about x the same cells give ~-0.05. Require > 0.2: the
 # short-axis alignment the paper reports there, with a wide margin.
 BETWEEN_ORDER_Y_MIN = 0.2
-# tension_between_over_mean (mean T_bar between the pillars / mean T_bar of all cells): 2.143,
-# 2.192, 2.178, 2.178, 2.173 (sd 0.018). The paper's claim is that the tension is highest between
-# the pillars: require > 1.5, i.e. clearly above the mean (~35 sd below the measured values).
-TENSION_RATIO_MIN = 1.5
+# Tension. The cells held by a pillar and the free shell within 300 µm of its surface carry the
+# largest T_bar of all (an effect of holding cells fixed; docs/validation.md), so the between-pillar
+# claim is checked on the gap's core, its cells more than 300 µm from a pillar surface, against
+# the mean over the free cells. tension_between_core_over_free_mean: 1.845, 1.926, 1.874, 1.883,
+# 1.892 (sd 0.03; full size, seed 1: 1.75); the triangular band inward of the gap gives 1.46, 1.49,
+# 1.48, 1.48, 1.52 and the centre 0.30-0.38. Require > 1.3 (clearly above the mean, ~18 sd below
+# the measured values) and above the triangular band (the next-highest region away from the pillars).
+TENSION_RATIO_MIN = 1.3
 # Well check (well-96 at l0 = 400 µm, 637 cells, Delta 0.15, 0.5, 0.9), contraction.radial over
 # seeds 1, 2, 3: 0.088/0.090/0.086, 0.303/0.296/0.310, 0.553/0.518/0.539: neighbouring Deltas are
 # 0.2 and more apart against a seed spread of ~0.02, so a fall is a regression, not noise.
@@ -94,8 +98,12 @@ def check_pillar(condor, design, l0, work, seed):
     require(m["between_order_y"] > BETWEEN_ORDER_Y_MIN,
             f"between-pillar cells not along the short axis: order about y {m['between_order_y']:.3f} "
             f"<= {BETWEEN_ORDER_Y_MIN}")
-    require(m["tension_between_over_mean"] > TENSION_RATIO_MIN,
-            f"tension between the pillars / mean = {m['tension_between_over_mean']:.3f} <= {TENSION_RATIO_MIN}")
+    require(m["tension_between_core_over_free_mean"] > TENSION_RATIO_MIN,
+            f"tension between the pillars / mean of the free cells = "
+            f"{m['tension_between_core_over_free_mean']:.3f} <= {TENSION_RATIO_MIN}")
+    require(m["tension_between_core"] > m["tension_triangle"],
+            f"tension between the pillars {m['tension_between_core']:.3f} not above the triangular band's "
+            f"{m['tension_triangle']:.3f}")
 
 
 def report(condor, design, l0, work, seeds):
@@ -106,7 +114,8 @@ def report(condor, design, l0, work, seeds):
         rows.append(m)
         print(f"seed {seed}: cells {s['cells']}, bow tie {m['bow_tie_ratio']:.4f}, centre order x "
               f"{m['centre_order_x']:.4f}, between order y {m['between_order_y']:.4f}, tension between/mean "
-              f"{m['tension_between_over_mean']:.4f}, triangle S {m['triangle_S']:.4f}, runtime "
+              f"{m['tension_between_over_mean']:.4f}, between core / free mean {m['tension_between_core_over_free_mean']:.4f}, "
+              f"triangle / free mean {m['tension_triangle_over_free_mean']:.4f}, triangle S {m['triangle_S']:.4f}, runtime "
               f"{s['runtime_seconds']:.1f} s", flush=True)
 
 

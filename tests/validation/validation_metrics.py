@@ -109,6 +109,12 @@ def pillar_regions(x0):
     return {"centre": centre, "between": between, "triangle": triangle}
 
 
+def distance_to_pillars(x0):
+    """Distance (µm) of each cast position from the nearest pillar surface (negative inside)."""
+    ax, ay = np.abs(x0[:, 0]), np.abs(x0[:, 1])
+    return np.hypot(ax - PILLAR_X_UM, ay - PILLAR_Y_UM) - PILLAR_R_UM
+
+
 def pillar_metrics(cells, l0_um):
     """The pillar-mold claims of the paper's Sec. III C as numbers:
     - bow_tie_ratio: tissue width at the centre over the width at the pillar line (x = +-4 mm,
@@ -116,9 +122,17 @@ def pillar_metrics(cells, l0_um):
     - centre_order_x: nematic order about x of the centre cells (long-axis alignment);
     - between_order_y: nematic order about y of the between-pillar cells (short-axis alignment);
     - triangle_order: order magnitude S (any direction) in the triangular band, vs centre_S;
-    - tension_between_over_mean: mean T_bar between the pillars / mean T_bar of all cells."""
+    - tension_between_over_mean: mean T_bar between the pillars / mean T_bar of all cells;
+    - tension_between_free_over_free_mean: the same over the cells not held by a pillar only (the
+      held shell carries the largest T_bar of all, see docs/validation.md);
+    - tension_between_core_over_free_mean: the between-pillar cells more than 300 µm from a
+      pillar surface over the free mean (the gap itself, away from the pillars' shells)."""
     r = pillar_regions(cells["x0"])
     s, t = cells["s"], cells["t"]
+    free = ~cells["fixed"]
+    d = distance_to_pillars(cells["x0"])
+    core = r["between"] & (d > 300.0)
+    shell = free & (d <= 300.0)
     w = width_profile(cells, [-PILLAR_X_UM, 0.0, PILLAR_X_UM], l0_um)
     return {
         "width_centre_um": float(w[1]),
@@ -136,7 +150,17 @@ def pillar_metrics(cells, l0_um):
         "tension_centre": float(np.mean(t[r["centre"]])),
         "tension_triangle": float(np.mean(t[r["triangle"]])),
         "tension_between_over_mean": float(np.mean(t[r["between"]]) / np.mean(t)),
-        "cells": {k: int(np.sum(v)) for k, v in r.items()},
+        "tension_fixed": float(np.mean(t[~free])),
+        "tension_free_mean": float(np.mean(t[free])),
+        "tension_free_shell_300um": float(np.mean(t[shell])),
+        "tension_between_free": float(np.mean(t[r["between"] & free])),
+        "tension_between_core": float(np.mean(t[core])),
+        "tension_between_free_over_free_mean": float(np.mean(t[r["between"] & free]) / np.mean(t[free])),
+        "tension_between_core_over_free_mean": float(np.mean(t[core]) / np.mean(t[free])),
+        "tension_triangle_over_free_mean": float(np.mean(t[r["triangle"]]) / np.mean(t[free])),
+        "tension_centre_over_free_mean": float(np.mean(t[r["centre"]]) / np.mean(t[free])),
+        "cells": {**{k: int(np.sum(v)) for k, v in r.items()}, "between_core": int(np.sum(core)),
+                  "fixed": int(np.sum(~free))},
     }
 
 
@@ -146,25 +170,48 @@ ISHAPE_STRIP_HALF_LENGTH_UM = 4000.0
 ISHAPE_CLAMP_X_UM = 4900.0
 
 
+ISHAPE_CLAMP_HALF_SIZE_UM = (300.0, 2500.0)
+
+
+def distance_to_clamps(x0):
+    """Distance (µm, in the xy plane) of each cast position from the nearest clamping bar (0
+    inside one)."""
+    dx = np.maximum(np.abs(np.abs(x0[:, 0]) - ISHAPE_CLAMP_X_UM) - ISHAPE_CLAMP_HALF_SIZE_UM[0], 0.0)
+    dy = np.maximum(np.abs(x0[:, 1]) - ISHAPE_CLAMP_HALF_SIZE_UM[1], 0.0)
+    return np.hypot(dx, dy)
+
+
 def ishape_metrics(cells, l0_um):
     """The I-shape claims of Sec. III B as numbers: centre width contraction (1 - w/w0 at x = 0,
     slab of half-width l0, final vs cast), nematic order about x in the central third of the strip
     (|x| < 4/3 mm), and mean T_bar in the end bars (|x| > 4 mm: around the clamps) over the mean
-    in the central strip."""
+    in the central strip (all of them, and without the cells held by the clamps)."""
     x0, s, t = cells["x0"], cells["s"], cells["t"]
+    free = ~cells["fixed"]
     ax = np.abs(x0[:, 0])
-    w = width_profile(cells, [0.0], l0_um)[0]
+    w, w2, w35 = width_profile(cells, [0.0, 2000.0, 3500.0], l0_um)
+    wm2, wm35 = width_profile(cells, [-2000.0, -3500.0], l0_um)
     sel0 = np.abs(x0[:, 0]) < l0_um
     w0 = float(x0[sel0, 1].max() - x0[sel0, 1].min())
     centre = ax < ISHAPE_STRIP_HALF_LENGTH_UM / 3.0
     strip = ax < ISHAPE_STRIP_HALF_LENGTH_UM
     ends = ~strip
+    near = free & (distance_to_clamps(x0) <= 300.0)
+    away = ends & free & ~near
     return {
         "width_contraction_centre": 1.0 - w / w0,
+        "width_contraction_x2mm": 1.0 - 0.5 * (w2 + wm2) / w0,
+        "width_contraction_x3.5mm": 1.0 - 0.5 * (w35 + wm35) / w0,
         "centre_order_x": nematic_order(s[centre], [1, 0, 0]),
         "centre_in_plane_order": in_plane_order(s[centre]),
         "tension_mean": float(np.mean(t)),
         "tension_ends": float(np.mean(t[ends])),
         "tension_strip": float(np.mean(t[strip])),
         "tension_ends_over_strip": float(np.mean(t[ends]) / np.mean(t[strip])),
+        "tension_fixed": float(np.mean(t[~free])),
+        "tension_ends_free": float(np.mean(t[ends & free])),
+        "tension_ends_free_over_strip": float(np.mean(t[ends & free]) / np.mean(t[strip])),
+        "tension_clamp_shell_300um": float(np.mean(t[near])),
+        "tension_ends_beyond_shell_over_strip": float(np.mean(t[away]) / np.mean(t[strip])),
+        "fixed_cells": int(np.sum(~free)),
     }
