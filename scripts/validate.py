@@ -36,9 +36,15 @@ import validation_metrics as vm  # noqa: E402
 
 DESIGNS = os.path.join(ROOT, "share", "designs")
 
-# The paper's Delta range for the free-floating curve (Fig. contractvsdelta: 0.05 .. 0.95), six
+# The paper's Delta range for the free-floating curve (Fig. contractvsdelta: 0.05 .. 0.95), seven
 # points: the 2-core budget (docs/validation.md, "Run time") does not allow ten at full size.
-WELL_DELTAS = [0.05, 0.25, 0.45, 0.65, 0.85, 0.95]
+# The 96-well run at Delta = 0.95 and l0 = 100 µm fails in the tissue mesh (geometry/tissue_mesh.cpp:
+# the level-set voxel floor l0/8 exceeds the sphere radius, the median neighbour distance, so every
+# sphere is dropped and the mesh is empty: docs/validation.md), and `condor run` cannot skip the
+# mesh; its top point at full size is 0.9, and 0.95 is run at l0 = 150 µm (median neighbour
+# distance 0.137 l0 there, just above the floor).
+WELL_DELTAS = [0.05, 0.25, 0.45, 0.65, 0.85, 0.9, 0.95]
+WELL96_FAILING = {0.95}
 # Sec. III B, Fig. soishape (a)-(d).
 ISHAPE_DELTAS = [0.05, 0.1, 0.3, 0.44]
 # The paper gives no lattice size for the wells. 96-well at the design's l0 = 100 µm (30,789
@@ -48,6 +54,9 @@ ISHAPE_DELTAS = [0.05, 0.1, 0.3, 0.44]
 # cells, as many as the 96-well run) measure what the coarser lattice changes.
 WELL24_L0 = 400.0
 # The paper's density fits (Sec. III A): rho0' and its 95% interval, cells/ml.
+# Top of the part of the 96-well curve the calibration table uses (the fast anneal converges up to
+# here: seed and preset checks in docs/validation.md).
+CAL_MAX_DELTA = 0.85
 RHO0 = {"C6": (0.889e6, 0.464e6, 1.313e6), "astrocytes": (2.151e6, 1.677e6, 2.624e6)}
 
 
@@ -58,21 +67,28 @@ def runs(quick):
     wd = [0.25, 0.65, 0.95] if quick else WELL_DELTAS
     r = [("pillar-s1", "pillar", 0.8, 100 * k, 1, "fast")]
     r += [(f"ishape-d{d:g}", "i-shape", d, 100 * k, 1, "fast") for d in ISHAPE_DELTAS]
-    r += [(f"well96-d{d:g}", "well-96", d, 100 * k, 1, "fast") for d in wd]
+    r += [(f"well96-d{d:g}", "well-96", d, 100 * k, 1, "fast") for d in wd
+          if quick or d not in WELL96_FAILING]
     r += [(f"well24-d{d:g}", "well-24", d, WELL24_L0 * k, 1, "fast") for d in wd]
-    # Annealing quality: the paper's pure Monte Carlo preset and `thorough` against `fast`, on
-    # coarse lattices where they are affordable; and the lattice size.
+    if not quick:
+        r += [("well96-l150-d0.95", "well-96", 0.95, 150.0, 1, "fast")]
+    # Annealing quality and seed spread (Delta = 0.95 at l0 = 200 µm, where they are affordable),
+    # the seed spread at full size, the paper's pure Monte Carlo preset and `thorough` against
+    # `fast`, and the lattice size of the 24-well run.
     r += [(f"well96-l200-d{d:g}", "well-96", d, 200 * k, 1, "fast") for d in (0.45, 0.95)]
-    for p in ("paper", "thorough"):
-        r += [(f"well96-l200-d{d:g}-{p}", "well-96", d, 200 * k, 1, p) for d in (0.45, 0.95)]
-    r += [("pillar-l200", "pillar", 0.8, 200 * k, 1, "fast"),
-          ("pillar-l200-paper", "pillar", 0.8, 200 * k, 1, "paper")]
-    r += [(f"well24-l300-d{d:g}", "well-24", d, 300 * k, 1, "fast") for d in (0.45, 0.95)]
-    # Seed spread at full size.
-    r += [("pillar-s2", "pillar", 0.8, 100 * k, 2, "fast"),
-          ("well96-d0.95-s2", "well-96", 0.95, 100 * k, 2, "fast"),
-          ("well96-d0.45-s2", "well-96", 0.45, 100 * k, 2, "fast")]
-    r += [("pillar-l200-thorough", "pillar", 0.8, 200 * k, 1, "thorough")]
+    r += [(f"well96-l200-d{d:g}-paper", "well-96", d, 200 * k, 1, "paper") for d in (0.45, 0.95)]
+    r += [("well96-l200-d0.45-thorough", "well-96", 0.45, 200 * k, 1, "thorough")]
+    r += [("well96-l200-d0.95-s2", "well-96", 0.95, 200 * k, 2, "fast"),
+          ("well96-l200-d0.95-s3", "well-96", 0.95, 200 * k, 3, "fast"),
+          ("pillar-l200", "pillar", 0.8, 200 * k, 1, "fast"),
+          ("pillar-s2", "pillar", 0.8, 100 * k, 2, "fast"),
+          ("well96-d0.9-s2", "well-96", 0.9, 100 * k, 2, "fast"),
+          ("well96-l200-d0.95-thorough", "well-96", 0.95, 200 * k, 1, "thorough"),
+          ("pillar-l200-paper", "pillar", 0.8, 200 * k, 1, "paper"),
+          ("well24-l300-d0.9", "well-24", 0.9, 300 * k, 1, "fast"),
+          ("well24-l300-d0.45", "well-24", 0.45, 300 * k, 1, "fast"),
+          ("well96-d0.45-s2", "well-96", 0.45, 100 * k, 2, "fast"),
+          ("pillar-l200-thorough", "pillar", 0.8, 200 * k, 1, "thorough")]
     return r
 
 
@@ -93,9 +109,13 @@ def run_one(condor, work, spec, threads, log):
     t0, c0 = time.time(), cpu_children()
     p = subprocess.run(cmd, capture_output=True, text=True)
     wall, cpu = time.time() - t0, cpu_children() - c0
-    if p.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} exited {p.returncode}: {p.stderr.strip()}")
     load = os.getloadavg()[0]
+    if p.returncode != 0:
+        # Keep going: one failed run must not cost the rest (it is reported and logged).
+        msg = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+        print(f"{rid}: FAILED (exit {p.returncode}) after {wall:.1f} s wall, {cpu:.1f} s CPU: {msg}", flush=True)
+        log.append({"id": rid, "wall_s": wall, "cpu_s": cpu, "load1": load, "failed": msg})
+        return True
     line = f"{rid}: {wall:.1f} s wall, {cpu:.1f} s CPU (load {load:.2f})"
     print(line, flush=True)
     log.append({"id": rid, "wall_s": wall, "cpu_s": cpu, "load1": load})
@@ -140,6 +160,22 @@ def simple(work, rid, fields=("radial",)):
             "seed": s["seed"], "preset": s["preset"], "energy": s["energy"],
             "radial": s["contraction"]["radial"], "width_center": s["contraction"]["width_center"],
             "trial_moves": s["trial_moves"], "runtime_s": s["runtime_seconds"]}
+
+
+def pool_adjacent_violators(y):
+    """Least-squares non-decreasing fit of y (equal weights), as `condor calibrate` inverts
+    measurements on (docs/calibration.md)."""
+    blocks = []  # [sum, count]
+    for v in y:
+        blocks.append([float(v), 1])
+        while len(blocks) > 1 and blocks[-2][0] / blocks[-2][1] > blocks[-1][0] / blocks[-1][1]:
+            s_, n_ = blocks.pop()
+            blocks[-1][0] += s_
+            blocks[-1][1] += n_
+    out = []
+    for s_, n_ in blocks:
+        out += [s_ / n_] * n_
+    return out
 
 
 def monotone(values):
@@ -193,12 +229,17 @@ def numbers(work, quick):
     N["pillar"] = pil
 
     # Calibration: Delta(rho) = 1 - (1/2)^(rho / rho0') (paper, eq. deltavsdens) and the radial
-    # contraction the 96-well curve predicts for it (linear interpolation, Delta = 0 -> 0, as
-    # condor calibrate does).
+    # contraction the 96-well curve predicts for it: linear interpolation on the curve's monotone
+    # least-squares fit, Delta = 0 -> 0, as condor calibrate does.
     cal = {"rho0_prime": RHO0, "densities": [0.25e6, 0.5e6, 1e6, 2e6, 4e6, 8e6]}
     if w96:
-        dd = [0.0] + [r["delta"] for r in w96]
-        cc = [0.0] + [r["radial"] for r in w96]
+        # Only the converged part of the curve (Delta <= 0.85, docs/validation.md): above it the
+        # fast anneal is not at the ground state and the curve falls.
+        conv = [r for r in w96 if r["delta"] <= CAL_MAX_DELTA]
+        dd = [0.0] + [r["delta"] for r in conv]
+        cc = pool_adjacent_violators([0.0] + [r["radial"] for r in conv])
+        cal["curve_delta"] = dd
+        cal["curve_monotone"] = cc
         table = []
         for rho in cal["densities"]:
             row = {"density": rho}
@@ -242,29 +283,27 @@ def figures(work, docs, N, quick):
                 ax.plot([0] + [r["delta"] for r in rows], [0] + [r["radial"] for r in rows], mk, label=lab)
         extra = [c for c in N["well_checks"] if c["id"] not in
                  {f"well96-d{d:g}" for d in WELL_DELTAS} | {f"well24-d{d:g}" for d in WELL_DELTAS}]
-        styles = {"seed": ("k", "x", "96-well, seed 2"),
-                  "l200": ("tab:olive", "v", "96-well, l0 = 200 µm (fast)"),
-                  "paper": ("tab:red", "D", "96-well, l0 = 200 µm, paper preset"),
-                  "thorough": ("tab:purple", "P", "96-well, l0 = 200 µm, thorough preset"),
-                  "w24l300": ("tab:brown", "<", "24-well, l0 = 300 µm")}
-        seen = set()
+        markers = iter([("k", "x"), ("tab:olive", "v"), ("tab:red", "D"), ("tab:purple", "P"),
+                        ("tab:brown", "<"), ("tab:green", "^"), ("tab:cyan", ">"), ("tab:pink", "*")])
+        styles = {}
         for c in extra:
-            rid = c["id"]
-            if rid.startswith("pillar"):
-                continue
-            key = ("paper" if rid.endswith("paper") else "thorough" if rid.endswith("thorough")
-                   else "seed" if "-s" in rid else "w24l300" if rid.startswith("well24-l300")
-                   else "l200")
-            col, m, lab = styles[key]
+            well = "96-well" if c["id"].startswith("well96") else "24-well"
+            key = f"{well}, l0 = {c['l0_um']:g} µm, {c['preset']}"
+            if key not in styles:
+                styles[key] = next(markers)
+            col, m = styles[key]
             ax.plot([c["delta"]], [c["radial"]], m, color=col, ms=7, mfc="none",
-                    label=None if key in seen else lab)
-            seen.add(key)
+                    label=key + " (seeds 1-3)" if key.endswith("fast") and well == "96-well"
+                    and c["l0_um"] == 200 else key)
+        # One legend entry per style.
+        h, lab = ax.get_legend_handles_labels()
+        uniq = dict(zip(lab, h))
         ax.axhline(0.5, color="grey", lw=0.8, ls=":")
         ax.set_xlabel("Δ")
         ax.set_ylabel("Δr / r0 (top-view equivalent radius)")
         ax.set_xlim(0, 1)
         ax.set_ylim(0, 0.6)
-        ax.legend(fontsize=7, loc="upper left")
+        ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="upper left")
         ax.set_title("Free-floating gels: contraction vs Δ (condor, fast preset)" + (" [QUICK]" if quick else ""))
         save(fig, "well_contraction.png")
 
@@ -446,8 +485,7 @@ def figures(work, docs, N, quick):
     cal = N["calibration"]
     if "table" in cal:
         rho = np.linspace(0, 8e6, 200)
-        dd = [0.0] + [r["delta"] for r in N["well96"]]
-        cc = [0.0] + [r["radial"] for r in N["well96"]]
+        dd, cc = cal["curve_delta"], cal["curve_monotone"]
         fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
         for (cell, (r0, lo, hi)), col in zip(RHO0.items(), ("tab:blue", "tab:red")):
             d = 1 - 0.5 ** (rho / r0)
@@ -466,9 +504,10 @@ def figures(work, docs, N, quick):
         axes[0].legend(fontsize=8)
         axes[0].set_title("paper's fits (band: 95% interval)", fontsize=9)
         axes[1].set_xlabel("density ρ (1e6 cells/ml)")
-        axes[1].set_ylabel("predicted Δr/r0, 96-well (condor curve)")
+        axes[1].set_ylabel("predicted Δr/r0 (96-well)")
         axes[1].legend(fontsize=8)
-        axes[1].set_title("contraction predicted from condor's 96-well curve", fontsize=9)
+        axes[1].set_title(f"from condor's 96-well curve, Δ ≤ {CAL_MAX_DELTA:g} (flat beyond: not computed)",
+                          fontsize=9)
         if quick:
             fig.suptitle("[QUICK]")
         save(fig, "calibration.png")
