@@ -102,6 +102,8 @@ def run_one(condor, work, spec, threads, log):
     out = os.path.join(work, rid)
     if os.path.isfile(os.path.join(out, "summary.json")):
         return False
+    if any(t["id"] == rid and "failed" in t for t in log):
+        return False  # failed before (logged); delete its entry in timings.json to retry
     cmd = [condor, "run", os.path.join(DESIGNS, design, design + ".toml"), "--out", out,
            "--delta", repr(delta), "--seed", str(seed), "--preset", preset, "--threads", str(threads)]
     if l0 is not None:
@@ -294,7 +296,7 @@ def figures(work, docs, N, quick):
             col, m = styles[key]
             ax.plot([c["delta"]], [c["radial"]], m, color=col, ms=7, mfc="none",
                     label=key + " (seeds 1-3)" if key.endswith("fast") and well == "96-well"
-                    and c["l0_um"] == 200 else key)
+                    and c["l0_um"] == 200 else key + " (seed 2)" if c["l0_um"] == 100 else key)
         # One legend entry per style.
         h, lab = ax.get_legend_handles_labels()
         uniq = dict(zip(lab, h))
@@ -593,7 +595,8 @@ def markdown(N):
         L += ["", f"C6 at 4e6 cells/ml by the equation: Δ = {cal['c6_4e6_delta_equation']:.4f}", ""]
     if N.get("timings"):
         L += ["## Run times", "", "| run | wall (s) | CPU (s) | load (1 min) |", "| --- | --- | --- | --- |"]
-        L += [f"| {t['id']} | {t['wall_s']:.0f} | {t['cpu_s']:.0f} | {t['load1']:.2f} |" for t in N["timings"]]
+        L += [f"| {t['id']}{' (FAILED: tissue mesh)' if 'failed' in t else ''} | {t['wall_s']:.0f} | {t['cpu_s']:.0f} | "
+              f"{t['load1']:.2f} |" for t in N["timings"]]
         L += ["", f"total: {sum(t['wall_s'] for t in N['timings']):.0f} s wall, "
               f"{sum(t['cpu_s'] for t in N['timings']):.0f} s CPU", ""]
     return "\n".join(L) + "\n"
