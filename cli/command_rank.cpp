@@ -64,6 +64,7 @@ int run_rank(const RankOptions& o) {
   if (!o.deltas.empty()) request.deltas = o.deltas;
   request.seeds = o.seeds;
   request.preset = o.preset;
+  request.l0 = o.l0;
   request.out_dir = o.out;
   request.threads = o.threads;
 

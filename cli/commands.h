@@ -31,6 +31,7 @@ struct RankOptions {
   int threads = 0;
   int seeds = 1;
   std::optional<std::string> preset;
+  std::optional<double> l0;
   bool progress = false;
 };
 int run_rank(const RankOptions& options);

@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
   rank_cmd->add_option("--threads", rank.threads, "Worker threads (default: all cores)");
   rank_cmd->add_option("--seeds", rank.seeds, "Seeds per design and Delta (default 1)");
   rank_cmd->add_option("--preset", rank.preset, "Annealing preset for every run");
+  rank_cmd->add_option("--l0", rank.l0,
+                       "Lattice spacing l0 in um for every run, overrides the designs (previews)");
   rank_cmd->add_flag("--progress", rank.progress,
                      "Show progress on stderr even when it is not a terminal");
 

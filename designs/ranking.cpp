@@ -283,7 +283,11 @@ RankResult rank_designs(const RankRequest& request, const RunFunction& run_in,
     if (std::filesystem::exists(summary_file, ec)) {
       try {
         RunSummary s = read(summary_file);
-        if (std::fabs(s.delta - r.delta) < 1e-9 && s.seed == r.seed) {
+        // Reuse only what this command would compute: same Delta and seed, and the same
+        // preset and l0 where the command overrides them.
+        const bool same_preset = !request.preset || s.preset == *request.preset;
+        const bool same_l0 = !request.l0 || std::fabs(s.l0 - *request.l0) < 1e-9 * *request.l0;
+        if (std::fabs(s.delta - r.delta) < 1e-9 && s.seed == r.seed && same_preset && same_l0) {
           r.summary = std::move(s);
           r.ok = r.reused = true;
           continue;
@@ -334,6 +338,7 @@ RankResult rank_designs(const RankRequest& request, const RunFunction& run_in,
               req.delta = r.delta;
               req.seed = r.seed;
               req.preset = request.preset;
+              req.l0 = request.l0;
               req.threads = plan.per_run;
               req.mesh_format = request.mesh_format;
               req.write_images = request.write_images;

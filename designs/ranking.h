@@ -32,6 +32,7 @@ struct RankRequest {
   std::vector<double> deltas = {0.2, 0.4, 0.6, 0.8};  ///< each in (0, 1)
   int seeds = 1;                      ///< seeds 1..seeds per design and Delta (>= 1)
   std::optional<std::string> preset;  ///< overrides every design's preset
+  std::optional<double> l0;           ///< overrides every design's l0, µm (coarse previews)
   std::filesystem::path out_dir = "condor-rank";
   int threads = 0;  ///< total worker threads; 0 = all cores
   std::string mesh_format = "stl";

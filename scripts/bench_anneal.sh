@@ -4,14 +4,16 @@
 # time and peak memory. Prints medians; docs/annealing.md records the numbers and the machine.
 #
 #   scripts/bench_anneal.sh [BUILD_DIR] [what...]   what: kernel scaling fast60k thorough60k
-#                                                         fast1M quality15k (default: all)
+#                                                         fast1M quality15k run60k (default: all)
+# run60k is the README's main command (condor run on the STL pillar design, outputs included),
+# three times, with the energy of each.
 # Other engineers share the cores: the load average is printed with every number.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build/anneal}"
 shift || true
 what=("$@")
-[[ ${#what[@]} -eq 0 ]] && what=(kernel scaling fast60k thorough60k fast1M quality15k)
+[[ ${#what[@]} -eq 0 ]] && what=(kernel scaling fast60k thorough60k fast1M quality15k run60k)
 bench="$build/tests/benchmarks/bench_sweep"
 if [[ ! -x "$bench" ]]; then
   cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -44,6 +46,17 @@ for w in "${what[@]}"; do
     thorough60k) run_one 'BM_GroundState/thorough_pillar60k' ;;
     fast1M)   run_one 'BM_GroundState/fast_cells1M' ;;
     quality15k) run_one 'BM_GroundState/(fast|thorough)_pillar15k' ;;
+    run60k)
+      condor="$build/condor"
+      [[ -x "$condor" ]] || cmake --build "$build" -j2 --target condor
+      for i in 1 2 3; do
+        out="$(mktemp -d)"
+        echo "== condor run share/designs/pillar/pillar.toml (load before: $(load))"
+        /usr/bin/time -f "wall %e s, user %U s, peak RSS %M KiB" \
+          "$condor" run "$here/share/designs/pillar/pillar.toml" --out "$out" 2>&1 | tail -1
+        grep -E '"(energy|cells_outside)"' "$out/summary.json" | tr -d ' \n'; echo
+        rm -rf "$out"
+      done ;;
     *) echo "unknown benchmark group: $w" >&2; exit 2 ;;
   esac
 done

@@ -62,15 +62,19 @@ struct FakeRunner {
     s.scores.score = it->second(*req.delta);
     s.scores.alignment = s.scores.score;
     s.contraction["radial"] = 0.5 * *req.delta;
+    s.preset = req.preset.value_or("fast");
+    s.l0 = req.l0.value_or(100.0);
     fs::create_directories(req.out_dir);
     std::ofstream(req.out_dir / "summary.json")
-        << stem << " " << s.delta << " " << s.seed << " " << s.scores.score << "\n";
+        << stem << " " << s.delta << " " << s.seed << " " << s.scores.score << " " << s.preset
+        << " " << s.l0 << "\n";
     return s;
   }
   static RunSummary read(const fs::path& file) {
     std::ifstream in(file);
     RunSummary s;
-    if (!(in >> s.design >> s.delta >> s.seed >> s.scores.score)) throw InvalidInput("bad summary");
+    if (!(in >> s.design >> s.delta >> s.seed >> s.scores.score >> s.preset >> s.l0))
+      throw InvalidInput("bad summary");
     s.scores.alignment = s.scores.score;
     s.cells = 100;
     s.contraction["radial"] = 0.5 * s.delta;
@@ -203,6 +207,18 @@ TEST(Ranking, RerunAfterInterruptionSkipsFinishedRuns) {
   third.score = fake.score;
   rank_designs(req, third.fn(), FakeRunner::read);
   EXPECT_EQ(third.calls, 0);  // everything finished
+
+  // Another l0 or preset is another computation: nothing is reused, then all of it is.
+  for (int k = 0; k < 2; ++k) {
+    if (k == 0) req.l0 = 250.0;
+    if (k == 1) req.preset = "thorough";
+    FakeRunner changed, same;
+    changed.score = same.score = fake.score;
+    rank_designs(req, changed.fn(), FakeRunner::read);
+    EXPECT_EQ(changed.calls, 8) << (k == 0 ? "l0" : "preset");
+    rank_designs(req, same.fn(), FakeRunner::read);
+    EXPECT_EQ(same.calls, 0) << (k == 0 ? "l0" : "preset");
+  }
 }
 
 TEST(Ranking, RejectsBadRequests) {
