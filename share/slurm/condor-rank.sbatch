@@ -24,6 +24,8 @@ DELTAS=${DELTAS:-0.2,0.4,0.6,0.8}
 SEEDS=${SEEDS:-1}
 PRESET=${PRESET:-fast}
 # A run not reported within this many seconds is counted failed and its rank dropped (0: off).
+# Set it above your longest run: with mpirun --enable-recovery (below) a node that dies then costs
+# only the runs it held, which the ranking lists as failed and the next submission redoes.
 export CONDOR_RUN_TIMEOUT=${CONDOR_RUN_TIMEOUT:-0}
 
 if [ "$#" -eq 0 ]; then
@@ -37,7 +39,7 @@ ranks=$((SLURM_JOB_NUM_NODES + 1))
 
 # --map-by node places rank 0 and rank N on the first node, ranks 1..N-1 one per other node;
 # --oversubscribe allows that second process on the first node; --bind-to none lets each rank's
-# threads use the whole node.
-mpirun -np "$ranks" --map-by node --oversubscribe --bind-to none \
+# threads use the whole node; --enable-recovery keeps the job alive when one rank dies.
+mpirun -np "$ranks" --map-by node --oversubscribe --bind-to none --enable-recovery \
   "$CONDOR" rank "$@" --delta "$DELTAS" --seeds "$SEEDS" --preset "$PRESET" \
   --threads "$threads" --out "$OUT" --progress

@@ -32,4 +32,18 @@ foreach(np 2 3)
   set_tests_properties(mpi_rank_resume_np${np} PROPERTIES TIMEOUT 120 PROCESSORS ${np}
                        ENVIRONMENT "${CONDOR_MPI_TEST_ENV}"
                        FIXTURES_REQUIRED mpi_crash_np${np})
+
 endforeach()
+
+# With 3 ranks (two workers, so one survives), a rank that dies under `mpirun --enable-recovery`
+# (OpenMPI then keeps the other ranks alive): the run it died in is reported failed after the run timeout, the rest finish, rank 0 writes the
+# ranking and ends the job with MPI_Abort. Passes on the line rank 0 prints before the abort.
+set(launch_recovery ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --enable-recovery
+                    ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
+                    $<TARGET_FILE:mpi_rank_test> ${MPIEXEC_POSTFLAGS})
+add_test(NAME mpi_rank_dead_np3
+         COMMAND ${launch_recovery} --gtest_also_run_disabled_tests
+                 --gtest_filter=MpiCrash.DISABLED_DeadRankIsReportedUnderRecovery)
+set_tests_properties(mpi_rank_dead_np3 PROPERTIES TIMEOUT 120 PROCESSORS 3
+                     ENVIRONMENT "${CONDOR_MPI_TEST_ENV}"
+                     PASS_REGULAR_EXPRESSION "DEAD RANK REPORTED, RANKING WRITTEN")

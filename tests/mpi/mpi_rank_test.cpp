@@ -376,6 +376,45 @@ TEST(MpiCrash, DISABLED_RankDiesMidCampaign) {
   ADD_FAILURE() << "the campaign finished although rank " << doomed << " died";
 }
 
+// Under `mpirun --enable-recovery` (tests/mpi/CMakeLists.txt) the job outlives a dead rank: the
+// run it died in counts as failed after the run timeout, the others finish, rank 0 has the
+// ranking. The dead rank never answers, so rank 0 must end the job with MPI_Abort (as condor
+// rank does); CTest passes the test on the line printed before that, not on the exit code.
+TEST(MpiCrash, DISABLED_DeadRankIsReportedUnderRecovery) {
+  const fs::path root = shared_dir("dead");
+  const int doomed = world_size() - 1;
+  int runs = 0;
+  const RunFunction run = [&](const RunRequest& r, Progress&) {
+    if (world_rank() == doomed && ++runs == 2) std::_Exit(3);
+    return fake_run(r);
+  };
+  MpiRankOptions options;
+  options.run_timeout_seconds = 5.0;
+  const MpiRankOutcome out = rank_designs_mpi(campaign(root / "mpi"), options, run);
+  if (world_rank() != 0) return;
+  ASSERT_TRUE(out.result);
+  ASSERT_EQ(out.lost_ranks, std::vector<int>{doomed});
+  int failed_runs = 0, ok_runs = 0;
+  for (const RankRun& r : out.result->runs) {
+    if (r.ok) {
+      ++ok_runs;
+      continue;
+    }
+    ++failed_runs;
+    EXPECT_NE(r.error.find("MPI rank " + std::to_string(doomed) + " did not report"),
+              std::string::npos)
+        << r.error;
+  }
+  EXPECT_EQ(failed_runs, 1);
+  EXPECT_EQ(ok_runs, 19);
+  write_ranking(*out.result, root / "mpi");
+  EXPECT_TRUE(fs::exists(root / "mpi" / "ranking.md"));
+  EXPECT_FALSE(release_lost_ranks(out.lost_ranks, 1.0).empty());  // it is dead: still silent
+  if (!::testing::Test::HasFailure()) std::printf("DEAD RANK REPORTED, RANKING WRITTEN\n");
+  std::fflush(stdout);
+  MPI_Abort(MPI_COMM_WORLD, 0);
+}
+
 TEST(MpiCrash, DISABLED_RerunAfterCrashCompletesWhatIsMissing) {
   const fs::path root = shared_dir("crash", /*fresh=*/false);
   ASSERT_TRUE(fs::exists(root / "crashed")) << "the crash test did not run first";
