@@ -88,6 +88,16 @@ int run_run(const RunOptions& o) {
       "misalignment %.4f, score %.4f\n",
       s.scores.alignment, s.scores.aligned_fraction, s.scores.uniformity,
       s.scores.tether_misalignment, s.scores.score);
+  if (s.tissue_mesh.written) {
+    std::printf("  tissue mesh: %zu body(ies), %zu triangles\n", s.tissue_mesh.bodies,
+                s.tissue_mesh.triangles);
+    if (s.tissue_mesh.crossing_face_pairs > 0) {
+      std::fprintf(stderr,
+                   "condor: warning: the tissue mesh still has %zu pairs of crossing faces "
+                   "(tangled cells next to a tether); condor check lists them\n",
+                   s.tissue_mesh.crossing_face_pairs);
+    }
+  }
   std::printf("  written to %s\n", s.out_dir.string().c_str());
   return 0;
 }

@@ -186,7 +186,13 @@ RunSummary run_in_region(const Design& design, const Region& region, const RunRe
   if (request.write_mesh) {
     progress.report({.stage = "tissue mesh"});
     const auto t_mesh = Clock::now();
-    tissue = tissue_surface(model.lattice.reference_positions, st.positions, model.lattice.l0);
+    TissueSurfaceReport mesh_report;
+    tissue = tissue_surface(model.lattice.reference_positions, st.positions, model.lattice.l0,
+                            TissueSurfaceOptions{}, &mesh_report);
+    s.tissue_mesh.written = true;
+    s.tissue_mesh.bodies = mesh_report.bodies;
+    s.tissue_mesh.triangles = std::size_t(tissue.faces.rows());
+    s.tissue_mesh.crossing_face_pairs = mesh_report.remaining_pairs;
     // The export's cost on its own line: it was minutes for large molds once.
     char done[96];
     std::snprintf(done, sizeof done, "tissue mesh: %lld triangles in %.1f s",

@@ -31,6 +31,11 @@ std::string summary_json_text(const RunSummary& s) {
                  {"uniformity", s.scores.uniformity},
                  {"tether_misalignment", s.scores.tether_misalignment},
                  {"score", s.scores.score}};
+  if (s.tissue_mesh.written) {
+    j["tissue_mesh"] = {{"bodies", s.tissue_mesh.bodies},
+                        {"triangles", s.tissue_mesh.triangles},
+                        {"crossing_face_pairs", s.tissue_mesh.crossing_face_pairs}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -74,6 +79,14 @@ RunSummary parse_summary(std::string_view text, const std::string& label) {
     s.scores.tether_misalignment =
         get(sc, "tether_misalignment", "scores.tether_misalignment").get<double>();
     s.scores.score = get(sc, "score", "scores.score").get<double>();
+    if (j.contains("tissue_mesh")) {
+      const auto& m = j.at("tissue_mesh");
+      s.tissue_mesh.written = true;
+      s.tissue_mesh.bodies = get(m, "bodies", "tissue_mesh.bodies").get<std::size_t>();
+      s.tissue_mesh.triangles = get(m, "triangles", "tissue_mesh.triangles").get<std::size_t>();
+      s.tissue_mesh.crossing_face_pairs =
+          get(m, "crossing_face_pairs", "tissue_mesh.crossing_face_pairs").get<std::size_t>();
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InvalidInput(label + ": a key has the wrong type (" + e.what() + ")");
   }

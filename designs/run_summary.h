@@ -26,6 +26,13 @@ struct RunSummary {
   double runtime_seconds = 0;
   std::map<std::string, double> contraction;  ///< "radial", "width_center": fractions
   DesignScores scores;
+  /// The exported tissue mesh (absent from summary.json when none was written): separate
+  /// bodies, triangles, and pairs of faces that still cross where tangled cells next to tethers
+  /// fold the surface (0 for a mesh that passes condor check).
+  struct TissueMesh {
+    bool written = false;
+    std::size_t bodies = 0, triangles = 0, crossing_face_pairs = 0;
+  } tissue_mesh;
 };
 
 /// The JSON text of a summary (keys of SPEC §3 plus l0_um, elastic_energy, fixed_cells, preset).

@@ -73,11 +73,14 @@ UntangleReport smooth_self_intersections(TriangleMesh& m, int max_rounds) {
     std::sort(n.begin(), n.end());
     n.erase(std::unique(n.begin(), n.end()), n.end());
   }
+  // Smooth a patch `rings` edges around the crossings: three is wide enough for most folds to open
+  // up and small enough to leave the rest of the surface exactly where the cells put it; a fold
+  // that survives a round without losing a crossing gets a patch one edge wider (up to 12).
+  int rings = 3;
+  std::size_t last_count = pairs.size();
   while (!pairs.empty() && report.rounds < max_rounds) {
     ++report.rounds;
-    // Smooth a patch three edges around the crossings: wide enough for a fold to open up, small
-    // enough to leave the rest of the surface exactly where the cells put it.
-    const std::vector<char> patch = patch_around(pairs, m, nbr, 3);
+    const std::vector<char> patch = patch_around(pairs, m, nbr, rings);
     for (int step = 0; step < 3; ++step) {
       const auto before = m.vertices;
       for (Eigen::Index v = 0; v < nv; ++v) {
@@ -94,7 +97,7 @@ UntangleReport smooth_self_intersections(TriangleMesh& m, int max_rounds) {
             Point(m.vertices(v, 0), m.vertices(v, 1), m.vertices(v, 2));
     // Re-test the faces of a wider patch (smoothing moved faces up to three edges out), then,
     // when it looks clean, the whole surface once to be sure.
-    const std::vector<char> wide = patch_around(pairs, m, nbr, 6);
+    const std::vector<char> wide = patch_around(pairs, m, nbr, 2 * rings);
     std::vector<Face> near;
     for (Eigen::Index f = 0; f < nf; ++f)
       if (wide[std::size_t(m.faces(f, 0))] || wide[std::size_t(m.faces(f, 1))] ||
@@ -105,6 +108,8 @@ UntangleReport smooth_self_intersections(TriangleMesh& m, int max_rounds) {
     if (pairs.empty())
       PMP::self_intersections<CGAL::Parallel_if_available_tag>(faces(sm), sm,
                                                                std::back_inserter(pairs));
+    if (pairs.size() >= last_count) rings = std::min(rings + 1, 12);
+    last_count = pairs.size();
   }
   report.remaining_pairs = pairs.size();
   return report;

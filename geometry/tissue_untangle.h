@@ -16,10 +16,11 @@ struct UntangleReport {
   int rounds = 0;                      ///< smoothing rounds used
 };
 
-/// Umbrella (Laplacian) smoothing, in rounds, of the vertices within three edges of a pair of
+/// Umbrella (Laplacian) smoothing, in rounds, of the vertices within three edges (more for a fold
+/// that resists: one edge more per round that removes no crossing, up to 12) of a pair of
 /// self-intersecting faces (CGAL, exact predicates), until no pair is left or after max_rounds.
 /// Connectivity is unchanged; vertices away from the crossings do not move. `mesh` must be an
 /// oriented 2-manifold (what check_mesh calls closed); otherwise it is left as it is.
-UntangleReport smooth_self_intersections(TriangleMesh& mesh, int max_rounds = 30);
+UntangleReport smooth_self_intersections(TriangleMesh& mesh, int max_rounds = 60);
 
 }  // namespace condor

@@ -42,6 +42,10 @@ def check_outputs(out):
     for png in ("orientation.png", "tension.png"):
         co.check_png(os.path.join(out, png))
     tris = co.check_closed_stl(os.path.join(out, "tissue.stl"))
+    m = s["tissue_mesh"]
+    co.require(m["triangles"] == tris, f"tissue.stl has {tris} triangles, summary {m['triangles']}")
+    co.require(m["bodies"] >= 1 and m["crossing_face_pairs"] == 0,
+               f"tissue mesh: {m['bodies']} bodies, {m['crossing_face_pairs']} crossing face pairs")
     for k in co.SCORE_KEYS:
         v = s["scores"][k]
         co.require(v == v and -0.5 - 1e-12 <= v <= 1.0 + 1e-12, f"scores.{k} = {v} out of range")

@@ -44,6 +44,15 @@ TEST(RunSummary, JsonRoundTripsExactly) {
   EXPECT_EQ(b.contraction, s.contraction);
   EXPECT_EQ(b.scores.uniformity, s.scores.uniformity);
   EXPECT_EQ(b.scores.score, s.scores.score);
+  // No mesh written: no tissue_mesh key; with one, its counts round-trip.
+  EXPECT_EQ(text.find("tissue_mesh"), std::string::npos);
+  EXPECT_FALSE(b.tissue_mesh.written);
+  s.tissue_mesh = {true, 2, 148324, 5};
+  const RunSummary c = parse_summary(summary_json_text(s), "summary.json");
+  EXPECT_TRUE(c.tissue_mesh.written);
+  EXPECT_EQ(c.tissue_mesh.bodies, 2u);
+  EXPECT_EQ(c.tissue_mesh.triangles, 148324u);
+  EXPECT_EQ(c.tissue_mesh.crossing_face_pairs, 5u);
 }
 
 TEST(RunSummary, MissingKeysAreNamed) {
