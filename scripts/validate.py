@@ -36,26 +36,20 @@ import validation_metrics as vm  # noqa: E402
 
 DESIGNS = os.path.join(ROOT, "share", "designs")
 
-# The paper's Delta range for the free-floating curve (Fig. contractvsdelta: 0.05 .. 0.95), seven
-# points: the 2-core budget (docs/validation.md, "Run time") does not allow ten at full size.
-# The 96-well run at Delta = 0.95 and l0 = 100 µm fails in the tissue mesh (geometry/tissue_mesh.cpp:
-# the level-set voxel floor l0/8 exceeds the sphere radius, the median neighbour distance, so every
-# sphere is dropped and the mesh is empty: docs/validation.md), and `condor run` cannot skip the
-# mesh; its top point at full size is 0.9, and 0.95 is run at l0 = 150 µm (median neighbour
-# distance 0.137 l0 there, just above the floor).
-WELL_DELTAS = [0.05, 0.25, 0.45, 0.65, 0.85, 0.9, 0.95]
-WELL96_FAILING = {0.95}
+# The paper's Delta range for the free-floating curve (Fig. contractvsdelta: 0.05 .. 0.95), all ten
+# points at full size (the multilevel `fast` start makes a 30k-cell run well under a minute).
+WELL_DELTAS = [0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95]
 # Sec. III B, Fig. soishape (a)-(d).
 ISHAPE_DELTAS = [0.05, 0.1, 0.3, 0.44]
 # The paper gives no lattice size for the wells. 96-well at the design's l0 = 100 µm (30,789
 # cells). 24-well: 850,000 cells at 100 µm is ~28x the 96-well run, too big for a curve on 2
-# shared cores (~25 CPU-minutes per point); l0 = 400 µm keeps the geometry (15.6 mm, h/d = 0.2)
-# with ~13,000 cells (39 sites across, 11 layers deep); two points at l0 = 300 µm (~31,000
-# cells, as many as the 96-well run) measure what the coarser lattice changes.
-WELL24_L0 = 400.0
+# shared cores; l0 = 300 µm keeps the geometry (15.6 mm, h/d = 0.2) with 31,787 cells, as many as
+# the 96-well run, so both curves use the same solver path (the multilevel start of `fast` needs
+# >= 20,000 cells: at l0 = 400 µm, 13,109 cells, it would not apply).
+WELL24_L0 = 300.0
 # The paper's density fits (Sec. III A): rho0' and its 95% interval, cells/ml.
-# Top of the part of the 96-well curve the calibration table uses (the fast anneal converges up to
-# here: seed and preset checks in docs/validation.md).
+# Top of the part of the 96-well curve the calibration table uses: the curve rises up to here and
+# falls above it (Delta = 0.95), which docs/validation.md does not count as a converged value.
 CAL_MAX_DELTA = 0.85
 RHO0 = {"C6": (0.889e6, 0.464e6, 1.313e6), "astrocytes": (2.151e6, 1.677e6, 2.624e6)}
 
@@ -65,30 +59,30 @@ def runs(quick):
     of the script keeps what it finished; a rerun skips it)."""
     k = 3.0 if quick else 1.0
     wd = [0.25, 0.65, 0.95] if quick else WELL_DELTAS
-    r = [("pillar-s1", "pillar", 0.8, 100 * k, 1, "fast")]
-    r += [(f"ishape-d{d:g}", "i-shape", d, 100 * k, 1, "fast") for d in ISHAPE_DELTAS]
-    r += [(f"well96-d{d:g}", "well-96", d, 100 * k, 1, "fast") for d in wd
-          if quick or d not in WELL96_FAILING]
+    r = [(f"well96-d{d:g}", "well-96", d, 100 * k, 1, "fast") for d in wd]
+    r += [("pillar-s1", "pillar", 0.8, 100 * k, 1, "fast")]
     r += [(f"well24-d{d:g}", "well-24", d, WELL24_L0 * k, 1, "fast") for d in wd]
-    if not quick:
-        r += [("well96-l150-d0.95", "well-96", 0.95, 150.0, 1, "fast")]
-    # Annealing quality and seed spread (Delta = 0.95 at l0 = 200 µm, where they are affordable),
-    # the seed spread at full size, the paper's pure Monte Carlo preset and `thorough` against
-    # `fast`, and the lattice size of the 24-well run.
-    r += [(f"well96-l200-d{d:g}", "well-96", d, 200 * k, 1, "fast") for d in (0.45, 0.95)]
-    r += [(f"well96-l200-d{d:g}-paper", "well-96", d, 200 * k, 1, "paper") for d in (0.45, 0.95)]
-    r += [("well96-l200-d0.45-thorough", "well-96", 0.45, 200 * k, 1, "thorough")]
-    r += [("well96-l200-d0.95-s2", "well-96", 0.95, 200 * k, 2, "fast"),
-          ("well96-l200-d0.95-s3", "well-96", 0.95, 200 * k, 3, "fast"),
-          ("pillar-l200", "pillar", 0.8, 200 * k, 1, "fast"),
+    r += [(f"ishape-d{d:g}", "i-shape", d, 100 * k, 1, "fast") for d in ISHAPE_DELTAS]
+    # Checks, most telling first: the seed spread at full size at the top of the curve; `fast`
+    # against `thorough` and the paper's pure Monte Carlo preset at Delta = 0.95 and 0.45 on the
+    # 96-well gel at l0 = 200 µm (4,279 cells, where the slower presets are affordable); the
+    # 24-well lattice (l0 = 400 µm); the pillar's seed, lattice and presets.
+    r += [("well96-d0.95-s2", "well-96", 0.95, 100 * k, 2, "fast")]
+    r += [(f"well96-l200-d0.95{s}", "well-96", 0.95, 200 * k, n, "fast")
+          for s, n in (("", 1), ("-s2", 2), ("-s3", 3))]
+    r += [("well96-l200-d0.95-thorough", "well-96", 0.95, 200 * k, 1, "thorough"),
           ("pillar-s2", "pillar", 0.8, 100 * k, 2, "fast"),
-          ("well96-d0.9-s2", "well-96", 0.9, 100 * k, 2, "fast"),
-          ("well96-l200-d0.95-thorough", "well-96", 0.95, 200 * k, 1, "thorough"),
+          ("well24-l400-d0.45", "well-24", 0.45, 400 * k, 1, "fast"),
+          ("well24-l400-d0.95", "well-24", 0.95, 400 * k, 1, "fast"),
+          ("well96-l200-d0.45", "well-96", 0.45, 200 * k, 1, "fast"),
+          ("well96-l200-d0.45-thorough", "well-96", 0.45, 200 * k, 1, "thorough"),
+          ("well96-l200-d0.95-paper", "well-96", 0.95, 200 * k, 1, "paper"),
+          ("well96-l200-d0.85", "well-96", 0.85, 200 * k, 1, "fast"),
+          ("well96-l200-d0.85-thorough", "well-96", 0.85, 200 * k, 1, "thorough"),
+          ("pillar-l200", "pillar", 0.8, 200 * k, 1, "fast"),
+          ("pillar-l200-thorough", "pillar", 0.8, 200 * k, 1, "thorough"),
           ("pillar-l200-paper", "pillar", 0.8, 200 * k, 1, "paper"),
-          ("well24-l300-d0.9", "well-24", 0.9, 300 * k, 1, "fast"),
-          ("well24-l300-d0.45", "well-24", 0.45, 300 * k, 1, "fast"),
-          ("well96-d0.45-s2", "well-96", 0.45, 100 * k, 2, "fast"),
-          ("pillar-l200-thorough", "pillar", 0.8, 200 * k, 1, "thorough")]
+          ("well96-l200-d0.45-paper", "well-96", 0.45, 200 * k, 1, "paper")]
     return r
 
 
@@ -235,8 +229,8 @@ def numbers(work, quick):
     # least-squares fit, Delta = 0 -> 0, as condor calibrate does.
     cal = {"rho0_prime": RHO0, "densities": [0.25e6, 0.5e6, 1e6, 2e6, 4e6, 8e6]}
     if w96:
-        # Only the converged part of the curve (Delta <= 0.85, docs/validation.md): above it the
-        # fast anneal is not at the ground state and the curve falls.
+        # Only the rising part of the curve (Delta <= 0.85, docs/validation.md): above it the
+        # curve falls.
         conv = [r for r in w96 if r["delta"] <= CAL_MAX_DELTA]
         dd = [0.0] + [r["delta"] for r in conv]
         cc = pool_adjacent_violators([0.0] + [r["radial"] for r in conv])
@@ -595,7 +589,7 @@ def markdown(N):
         L += ["", f"C6 at 4e6 cells/ml by the equation: Δ = {cal['c6_4e6_delta_equation']:.4f}", ""]
     if N.get("timings"):
         L += ["## Run times", "", "| run | wall (s) | CPU (s) | load (1 min) |", "| --- | --- | --- | --- |"]
-        L += [f"| {t['id']}{' (FAILED: tissue mesh)' if 'failed' in t else ''} | {t['wall_s']:.0f} | {t['cpu_s']:.0f} | "
+        L += [f"| {t['id']}{' (FAILED)' if 'failed' in t else ''} | {t['wall_s']:.0f} | {t['cpu_s']:.0f} | "
               f"{t['load1']:.2f} |" for t in N["timings"]]
         L += ["", f"total: {sum(t['wall_s'] for t in N['timings']):.0f} s wall, "
               f"{sum(t['cpu_s'] for t in N['timings']):.0f} s CPU", ""]

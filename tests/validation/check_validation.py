@@ -39,10 +39,12 @@ def run(condor, design, l0, out, *extra):
 
 # Thresholds of the pillar check at l0 = 300 µm (2,499 cells), fast preset, measured with
 # `check_validation.py report CONDOR share/designs/pillar/pillar.toml 300 DIR 1 2 3 4 5`
-# (seeds 1-5, build of 2026-12-13); the full-size values are in docs/validation.md.
+# (seeds 1-5; re-measured with main ca4b475, multilevel `fast`: identical to 3 digits except the
+# seed-1 bow tie, 0.346 -> 0.348, since at 2,499 cells, below the 20,000-cell threshold, `fast` runs
+# without the multilevel start); the full-size values are in docs/validation.md.
 #
-# bow_tie_ratio (centre width / width at the pillar line x = +-4 mm): 0.346, 0.355, 0.352, 0.346,
-# 0.363 (mean 0.352, sd 0.007). An un-narrowed rectangle gives ~1 (cast: 5 mm / ~5 mm); the bound
+# bow_tie_ratio (centre width / width at the pillar line x = +-4 mm): 0.348, 0.355, 0.352, 0.346,
+# 0.363 (mean 0.353, sd 0.007). An un-narrowed rectangle gives ~1 (cast: 5 mm / ~5 mm); the bound
 # 0.6 is ~35 sd above the measured values and still far below 1, so it fails only if the waist
 # goes away.
 BOW_TIE_MAX = 0.6
@@ -64,7 +66,8 @@ BETWEEN_ORDER_Y_MIN = 0.2
 # the measured values) and above the triangular band (the next-highest region away from the pillars).
 TENSION_RATIO_MIN = 1.3
 # Well check (well-96 at l0 = 400 µm, 637 cells, Delta 0.15, 0.5, 0.9), contraction.radial over
-# seeds 1, 2, 3: 0.088/0.090/0.086, 0.303/0.296/0.310, 0.553/0.518/0.539: neighbouring Deltas are
+# seeds 1, 2, 3: 0.088/0.089/0.086, 0.302/0.296/0.310, 0.553/0.518/0.539 (main ca4b475; 637 cells,
+# no multilevel start; the same as before it): neighbouring Deltas are
 # 0.2 and more apart against a seed spread of ~0.02, so a fall is a regression, not noise.
 
 
@@ -81,7 +84,8 @@ def check_well(condor, design, l0, work, deltas):
         # computed here from cells.vtu must rise.
         require(r1 > r0, f"contraction.radial fell from {r0:.4f} at Delta {d0} to {r1:.4f} at {d1}")
         require(q1 > q0, f"RMS-radius contraction fell from {q0:.4f} at Delta {d0} to {q1:.4f} at {d1}")
-    # Well below the paper's ~50% saturation even at the top (sanity against a collapsed lattice).
+    # Not far above the paper's ~50% saturation even at the top (sanity against a collapsed lattice:
+    # seeds 1-3 give 0.52-0.55 at Delta 0.9).
     require(values[-1][1] < 0.7, f"contraction {values[-1][1]:.3f} at Delta {values[-1][0]}: too large")
 
 
