@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 
 project(condor
-  VERSION 0.1.0
+  VERSION 0.2.0
   DESCRIPTION "Predict tissue shape, cell alignment and tension in cell-laden gel molds (CONDOR model)"
   LANGUAGES CXX)
 
