@@ -11,7 +11,9 @@
 
 namespace condor {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: `fast` gained the multilevel start; its run list above 20k cells is the refine run, so a
+// version-1 checkpoint of `fast` would resume a different recipe.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct AnnealCheckpoint {
   std::uint64_t model_fingerprint = 0;  ///< model_fingerprint() of the model it belongs to

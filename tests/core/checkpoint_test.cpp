@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <string>
+
 #include "core/analytic_region.h"
 #include "core/error.h"
 
@@ -62,6 +65,19 @@ TEST(Checkpoint, DetectsDamage) {
     std::string b = bytes;
     b[i] ^= 0x01;
     EXPECT_THROW(decode_checkpoint(b), InvalidInput) << "byte " << i;
+  }
+  // A checkpoint of the previous format version is refused by name, before its checksum.
+  std::string old = bytes;
+  const std::uint32_t previous = kCheckpointVersion - 1;
+  std::memcpy(old.data() + 8, &previous, sizeof(previous));
+  try {
+    decode_checkpoint(old);
+    ADD_FAILURE() << "an old format version was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("format version " + std::to_string(previous) +
+                                         " is not supported"),
+              std::string::npos)
+        << e.what();
   }
 }
 

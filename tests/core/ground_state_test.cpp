@@ -313,8 +313,6 @@ TEST_F(GroundState, MultilevelStartIsDeterministicAndResumable) {
     EXPECT_TRUE(r.state.orientations == a.state.orientations) << "checkpoint " << i;
     EXPECT_EQ(r.trial_moves, a.trial_moves) << "checkpoint " << i;
   }
-  // The fine lattice is the fixture's, but the preset has a refine run list of its own: a
-  // checkpoint of plain `fast` on this model still resumes only with plain `fast`.
   EXPECT_EQ(a.preset, "fast");
 }
 
