@@ -14,6 +14,7 @@ add_library(condor_core
   model.cpp
   nematic_order.cpp
   relaxer.cpp
+  slot_table.cpp
   sweep.cpp
   tension.cpp
   working_area_mask.cpp

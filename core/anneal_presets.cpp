@@ -42,6 +42,10 @@ AnnealPreset make_fast() {
   refine.schedule = {ScheduleKind::exponential, 100, 1e-3};
   refine.initial_acceptance = 0.3;
   p.refine_runs = {refine};
+  // Three anneals of the coarsest level, lowest kept: on the 60k-cell pillar mold the coarsest
+  // level's energy ranks the seeds as the fine energy does, and one unlucky basin ends 2.6%
+  // above the others (docs/annealing.md, "Fourth pass"). Costs a few seconds there.
+  p.coarsest_runs = {r, r, r};
   return p;
 }
 
@@ -146,6 +150,9 @@ void validate_preset(const AnnealPreset& p) {
   for (std::size_t i = 0; i < p.refine_runs.size(); ++i)
     all.emplace_back(&p.refine_runs[i],
                      "preset " + p.name + ", refine run " + std::to_string(i + 1));
+  for (std::size_t i = 0; i < p.coarsest_runs.size(); ++i)
+    all.emplace_back(&p.coarsest_runs[i],
+                     "preset " + p.name + ", coarsest-level run " + std::to_string(i + 1));
   for (const auto& [run, label] : all) {
     const AnnealRun& r = *run;
     validate_schedule(r.schedule, label);

@@ -48,6 +48,9 @@ struct AnnealPreset {
   /// and `refine_runs`, not `runs`, start from the interpolated result. 0 = off.
   std::size_t multilevel_min_cells = 0;
   std::vector<AnnealRun> refine_runs;  ///< runs of the levels that start from a coarse solution
+  /// Runs of the coarsest level of a multilevel search; empty = `runs`. Cheap there (fewer than
+  /// multilevel_min_cells cells), and the basin the coarsest level picks decides the result.
+  std::vector<AnnealRun> coarsest_runs;
 };
 
 /// The preset called `name`. Throws InvalidInput naming the preset and listing the known ones.

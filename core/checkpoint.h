@@ -13,7 +13,9 @@ namespace condor {
 
 // 2: `fast` gained the multilevel start; its run list above 20k cells is the refine run, so a
 // version-1 checkpoint of `fast` would resume a different recipe.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 3: `fast` anneals its coarsest level three times and interpolates edge cells differently, so
+// its fine level starts elsewhere.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct AnnealCheckpoint {
   std::uint64_t model_fingerprint = 0;  ///< model_fingerprint() of the model it belongs to

@@ -160,14 +160,19 @@ State prolongate_state(const Model& fine, const CoarseModel& coarse, const State
       q += q.dot(sj) >= 0.0 ? sj : Vec3(-sj);
     };
     Vec3 u_mid = Vec3::Zero(), q_mid = Vec3::Zero(), u_line = Vec3::Zero(), q_line = Vec3::Zero(),
-         u_all = Vec3::Zero(), q_all = Vec3::Zero();
-    int mids = 0, lines = 0, all = 0;
+         u_all = Vec3::Zero(), q_all = Vec3::Zero(), x_inside = Vec3::Zero();
+    int mids = 0, lines = 0, all = 0, inside_count = 0;
     for (int a = 0; a < count; ++a) {
       const Index j = L.neighbour[base + std::size_t(a)];
       if (!placed[std::size_t(j)]) continue;
       const Vec3 xj = L.reference_positions.row(j).transpose();
       u_all += u_of(j);
       add_orientation(q_all, j);
+      const Vec3 xj_now = s.positions.row(j).transpose();
+      if (fine.working_area.inside(xj_now)) {
+        x_inside += xj_now;
+        ++inside_count;
+      }
       ++all;
       for (int b = a + 1; b < count; ++b) {
         const Index k = L.neighbour[base + std::size_t(b)];
@@ -205,11 +210,24 @@ State prolongate_state(const Model& fine, const CoarseModel& coarse, const State
       return false;
     }
     if (!L.fixed[std::size_t(c)]) {
-      // Extrapolated edge cells can land beyond a wall the coarse lattice did not resolve: move
-      // them back along their displacement until inside (the cast site is).
-      double t = 1.0;
-      while (t > 0.0 && !fine.working_area.inside(xc + t * u)) t -= 0.125;
-      s.positions.row(c) = (xc + std::max(t, 0.0) * u).transpose();
+      // Extrapolated edge cells can land beyond a wall the coarse lattice did not resolve. Move
+      // them towards the mean of their placed neighbours that are inside, not back towards the
+      // cast site: a large contracted gel displaces its cells by many l0, and a cell put back at
+      // its cast site would stretch each of its springs by that much (docs/annealing.md, "Fourth
+      // pass"). The cast site is the last resort; it is always inside.
+      const Vec3 x = xc + u;
+      auto pulled_inside = [&](const Vec3& target, Vec3& out) {
+        for (int step = 8; step >= 0; --step) {
+          out = target + (double(step) / 8.0) * (x - target);
+          if (fine.working_area.inside(out)) return true;
+        }
+        return false;
+      };
+      Vec3 inside = x;
+      const bool near_neighbours =
+          inside_count > 0 && pulled_inside(x_inside / double(inside_count), inside);
+      if (!near_neighbours && !pulled_inside(xc, inside)) inside = xc;
+      s.positions.row(c) = inside.transpose();
     }
     const double norm = q.norm();
     s.orientations.row(c) = norm > 0.0 ? Vec3(q / norm).transpose() : Vec3(1, 0, 0).transpose();

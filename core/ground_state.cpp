@@ -37,7 +37,13 @@ constexpr std::uint64_t kCoarseSalt = 0x636f617273652d6cULL;
 class LevelProgress final : public Progress {
  public:
   LevelProgress(Progress& outer, int level) : outer_(outer), level_(level) {}
+  // Only the innermost level labels a report: a coarser level's report passes through the
+  // wrappers of the finer levels above it, and must not collect their labels too.
   void report(const ProgressReport& r) override {
+    if (r.stage.find(", coarse level ") != std::string_view::npos) {
+      outer_.report(r);
+      return;
+    }
     label_ = std::string(r.stage) + ", coarse level " + std::to_string(level_) + " (" +
              std::to_string(1 << level_) + " l0)";
     ProgressReport copy = r;
@@ -96,7 +102,11 @@ struct Driver {
   int level;  // 0 = the model asked for; 1, 2, ... = coarse models of twice the spacing each
   AnnealPlan plan;
   bool multilevel = uses_multilevel(preset, model);
-  const std::vector<AnnealRun>& runs = multilevel ? preset.refine_runs : preset.runs;
+  // A coarse level that is not coarsened again is the coarsest level.
+  const std::vector<AnnealRun>& runs =
+      multilevel
+          ? preset.refine_runs
+          : (level > 0 && !preset.coarsest_runs.empty() ? preset.coarsest_runs : preset.runs);
   std::optional<State> coarse_start =
       std::nullopt;  // the interpolated coarse solution, once computed
   std::uint64_t coarse_trial_moves = 0;
@@ -220,7 +230,7 @@ struct Driver {
     if (preset.relax) {
       const State annealed = ck.state;
       try {
-        relax(model, ck.state, preset.relax_options, progress);
+        relax(model, plan.slots, ck.state, preset.relax_options, progress);
       } catch (const Cancelled&) {
         ck.state = annealed;  // a resume repeats the whole (deterministic) relaxation
         save(ck);

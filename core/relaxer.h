@@ -10,6 +10,7 @@
 
 #include "core/model.h"
 #include "core/progress.h"
+#include "core/slot_table.h"
 
 namespace condor {
 
@@ -36,6 +37,9 @@ struct RelaxResult {
 /// vectorises (FIRE spends nearly all its time here). Same result for any thread count.
 void fast_energy_gradient(const Model& model, const State& state, Points& grad_positions,
                           Points& grad_orientations);
+/// The same on a slot table made once (make_slot_table(model.lattice)), as relax does.
+void fast_energy_gradient(const SlotTable& slots, const State& state, Points& grad_positions,
+                          Points& grad_orientations);
 
 /// Relax `state` in place towards the nearest local minimum of E. Fixed (tethered) cells keep
 /// their positions. A cell never steps out of the working area: a step that would take it from
@@ -46,5 +50,11 @@ void fast_energy_gradient(const Model& model, const State& state, Points& grad_p
 /// then the last completed step).
 RelaxResult relax(const Model& model, State& state, const RelaxOptions& options = {},
                   Progress& progress = null_progress());
+
+/// The same on the slot table of model.lattice made by the caller (an AnnealPlan's), so that a
+/// relaxation after an anneal does not hold a second table (100 bytes per cell). Throws
+/// InvalidInput if the table is of another lattice size.
+RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
+                  const RelaxOptions& options = {}, Progress& progress = null_progress());
 
 }  // namespace condor

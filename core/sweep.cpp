@@ -15,9 +15,9 @@ namespace condor {
 namespace {
 
 constexpr int kSlots = kMaxNeighbours;  // stride of the lattice's neighbour table
-// Slots of a gathered neighbourhood: 18 springs padded to 20 (empty slots have k = 0 and add an
-// exact 0), so the per-spring loops are whole AVX2 vectors (5 x 4) or SSE2 pairs, no remainder.
-constexpr int kPadded = 20;
+// Slots of a gathered neighbourhood (core/slot_table.h): 18 springs padded to 20 (empty slots
+// have k = 0 and add an exact 0), so the per-spring loops are whole AVX2 vectors or SSE2 pairs.
+constexpr int kPadded = kSlotsPadded;
 constexpr double kTinyLength = 1e-300;  // µm; far below any length a state can have
 // Salts that separate the random streams of the sweep kernel, group moves and samples.
 constexpr std::uint64_t kGroupSalt = 0x67726f75702d6d76ULL;
@@ -118,37 +118,29 @@ Constants constants_of(const Lattice& L) {
           L.rest_length(SpringKind::nearest), L.rest_length(SpringKind::next_nearest)};
 }
 
-[[gnu::always_inline]] inline void gather(const Lattice& L, const Constants& kc, const State& st,
-                                          Index c, Neighbourhood& nb) {
-  const std::size_t base = std::size_t(c) * kSlots;
-  const int count = L.neighbour_count[std::size_t(c)];
+[[gnu::always_inline]] inline void gather(const SlotTable& T, const State& st, Index c,
+                                          Neighbourhood& nb) {
+  const std::size_t base = std::size_t(c) * kSlotsPadded;
+  const Index* neighbour = T.neighbour.data() + base;
+  const std::uint8_t* kind = T.kind.data() + base;
   const double* P = st.positions.data();
   const double* S = st.orientations.data();
-  for (int n = 0; n < count; ++n) {
-    const auto j = std::size_t(L.neighbour[base + std::size_t(n)]);
-    const auto sp = std::size_t(L.neighbour_spring[base + std::size_t(n)]);
-    const bool nearest = L.kind[sp] == SpringKind::nearest;
+  for (int n = 0; n < kPadded; ++n) {
+    const auto j = std::size_t(neighbour[n]);
+    const int k = kind[n];
     nb.x[n] = P[3 * j];
     nb.y[n] = P[3 * j + 1];
     nb.z[n] = P[3 * j + 2];
     nb.sx[n] = S[3 * j];
     nb.sy[n] = S[3 * j + 1];
     nb.sz[n] = S[3 * j + 2];
-    nb.l0[n] = nearest ? kc.l_nn : kc.l_nnn;
-    nb.half_k[n] = 0.5 * (nearest ? kc.k_nn : kc.k_nnn);
-    nb.half_l0d[n] = 0.5 * nb.l0[n] * L.delta[sp];
+    nb.l0[n] = T.rest_length[k];
+    nb.half_k[n] = T.half_k[k];
+    nb.half_l0d[n] = T.half_l0_delta[k];
   }
-  const double* xc = P + 3 * std::size_t(c);
-  for (int n = count; n < kPadded; ++n) {
-    nb.x[n] = xc[0] + kc.l_nn;
-    nb.y[n] = xc[1];
-    nb.z[n] = xc[2];
-    nb.sx[n] = 1.0;
-    nb.sy[n] = 0.0;
-    nb.sz[n] = 0.0;
-    nb.l0[n] = kc.l_nn;
-    nb.half_k[n] = 0.0;
-    nb.half_l0d[n] = 0.0;
+  if (!T.uniform()) {
+    const double* delta = T.delta.data() + base;
+    for (int n = 0; n < kPadded; ++n) nb.half_l0d[n] = 0.5 * nb.l0[n] * delta[n];
   }
 }
 
@@ -192,9 +184,9 @@ Constants constants_of(const Lattice& L) {
 
 struct Kernel {
   const Lattice& L;
+  const SlotTable& T;
   const WorkingAreaMask& mask;
   double penalty;
-  Constants kc;
   const SweepParams& p;
 
   double pen(const Vec3& x) const { return mask.inside(x) ? 0.0 : penalty; }
@@ -206,7 +198,7 @@ struct Kernel {
     SpringCache cache_a, cache_b;
     SpringCache* cur = &cache_a;
     SpringCache* tmp = &cache_b;
-    gather(L, kc, st, c, nb);
+    gather(T, st, c, nb);
     double* xp = st.positions.data() + 3 * std::size_t(c);
     double* sp = st.orientations.data() + 3 * std::size_t(c);
     Vec3 x(xp[0], xp[1], xp[2]);
@@ -346,6 +338,7 @@ AnnealPlan make_anneal_plan(const Model& model) {
   const Lattice& L = model.lattice;
   AnnealPlan plan;
   plan.model = &model;
+  plan.slots = make_slot_table(L);
   for (std::size_t c = 0; c < L.cells(); ++c) {
     CONDOR_CHECK(L.colour[c] < kColours);
     plan.colour_cells[L.colour[c]].push_back(Index(c));
@@ -362,7 +355,7 @@ AnnealPlan make_anneal_plan(const Model& model) {
 SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params) {
   check_params(params);
   const Model& m = *plan.model;
-  const Kernel kernel{m.lattice, m.working_area, m.penalty, constants_of(m.lattice), params};
+  const Kernel kernel{m.lattice, plan.slots, m.working_area, m.penalty, params};
   SweepStats total;
   for (const auto& cells : plan.colour_cells) {
     total += tbb::parallel_reduce(
@@ -452,7 +445,7 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
   check_params(params);
   const Model& m = *plan.model;
   const Lattice& L = m.lattice;
-  const Kernel kernel{L, m.working_area, m.penalty, constants_of(L), params};
+  const Kernel kernel{L, plan.slots, m.working_area, m.penalty, params};
   const std::size_t n = L.cells();
   samples = std::min(samples, n);
   std::vector<double> out;
@@ -461,7 +454,7 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
   SpringCache cur, tmp;
   for (std::size_t i = 0; i < samples; ++i) {
     const auto c = Index(i * n / samples);
-    gather(L, kernel.kc, state, c, nb);
+    gather(plan.slots, state, c, nb);
     const Vec3 x = state.positions.row(c).transpose();
     const Vec3 s = state.orientations.row(c).transpose();
     fill_cache(nb, x, cur);
@@ -487,10 +480,10 @@ double kernel_energy_change(const AnnealPlan& plan, const State& state, Index ce
   const Model& m = *plan.model;
   const Lattice& L = m.lattice;
   const SweepParams params;
-  const Kernel kernel{L, m.working_area, m.penalty, constants_of(L), params};
+  const Kernel kernel{L, plan.slots, m.working_area, m.penalty, params};
   Neighbourhood nb;
   SpringCache cur, tmp;
-  gather(L, kernel.kc, state, cell, nb);
+  gather(plan.slots, state, cell, nb);
   const Vec3 x0 = state.positions.row(cell).transpose();
   const Vec3 s0 = state.orientations.row(cell).transpose();
   fill_cache(nb, x0, cur);

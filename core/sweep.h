@@ -14,14 +14,17 @@
 #include <vector>
 
 #include "core/model.h"
+#include "core/slot_table.h"
 #include "core/types.h"
 
 namespace condor {
 
 /// Precomputation for annealing one model (libigl's arap_precomputation pattern): the cells of
-/// each colour, in index order. Holds a reference to the model, which must outlive it.
+/// each colour, in index order, and the neighbour table in slots. Holds a reference to the model,
+/// which must outlive it.
 struct AnnealPlan {
   const Model* model = nullptr;
+  SlotTable slots;
   std::array<std::vector<Index>, 8> colour_cells;
   std::size_t movable_cells = 0;  ///< cells not fixed by a tether
 };

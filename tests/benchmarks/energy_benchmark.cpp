@@ -3,28 +3,41 @@
 // sweep_benchmark.cpp; this is the reference path through core/energy.h.
 
 #include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
 
 #include <vector>
 
 #include "core/analytic_region.h"
 #include "core/energy.h"
+#include "core/relaxer.h"
 #include "core/rng.h"
+#include "core/slot_table.h"
 
 namespace condor {
 namespace {
 
-// A pillar mold at l0 = 100 µm sized for about 60,000 cells (the paper's 59,891).
+// A pillar mold at l0 = 100 µm, its length, width and pillar positions scaled by `scale`: about
+// 60,000 cells at 1 (the paper's 59,891), 1,083,610 at 4.1.
+Model make_pillar_model(double scale) {
+  PillarBox box;
+  box.length = scale * 10000.0;
+  box.width = scale * 5000.0;
+  box.pillar_x *= scale;
+  box.pillar_y *= scale;
+  box.height = 850.0;
+  ModelParams p;
+  p.lattice.l0 = 100.0;
+  p.lattice.delta = 0.8;
+  return make_model(PillarBoxRegion(box), p);
+}
+
 const Model& pillar_model() {
-  static const Model model = [] {
-    PillarBox box;
-    box.length = 10000.0;
-    box.width = 5000.0;
-    box.height = 850.0;
-    ModelParams p;
-    p.lattice.l0 = 100.0;
-    p.lattice.delta = 0.8;
-    return make_model(PillarBoxRegion(box), p);
-  }();
+  static const Model model = make_pillar_model(1.0);
+  return model;
+}
+
+const Model& pillar_model_1m() {
+  static const Model model = make_pillar_model(4.1);
   return model;
 }
 
@@ -71,6 +84,42 @@ void BM_Gradient(benchmark::State& bstate) {
   bstate.SetItemsProcessed(bstate.iterations() * std::int64_t(m.lattice.cells()));
 }
 BENCHMARK(BM_Gradient)->Unit(benchmark::kMillisecond);
+
+// The relaxer's gradient (core/relaxer.h) on a slot table made once, as relax uses it;
+// threads = range(0).
+void BM_FastGradient(benchmark::State& bstate) {
+  const Model& m = pillar_model();
+  const State s = cast_state(m.lattice, 1);
+  const SlotTable slots = make_slot_table(m.lattice);
+  Points gx, gs;
+  tbb::task_arena arena(int(bstate.range(0)));
+  for (auto _ : bstate) {
+    arena.execute([&] { fast_energy_gradient(slots, s, gx, gs); });
+    benchmark::DoNotOptimize(gx.data());
+  }
+  bstate.SetItemsProcessed(bstate.iterations() * std::int64_t(m.lattice.cells()));
+}
+BENCHMARK(BM_FastGradient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// 100 FIRE steps (core/relaxer.h) from the cast state, on all cores: the cost of a step against
+// BM_FastGradient's, i.e. what the relaxer adds to its gradient. range(0): 0 = ~60k cells,
+// 1 = ~1M cells.
+void BM_RelaxSteps(benchmark::State& bstate) {
+  const Model& m = bstate.range(0) == 0 ? pillar_model() : pillar_model_1m();
+  const State cast = cast_state(m.lattice, 1);
+  const SlotTable slots = make_slot_table(m.lattice);
+  RelaxOptions o;
+  o.max_iterations = 100;
+  o.force_tolerance = 1e-300;  // never converged: exactly 100 steps
+  for (auto _ : bstate) {
+    State s = cast;
+    benchmark::DoNotOptimize(relax(m, slots, s, o).energy);
+  }
+  bstate.SetItemsProcessed(bstate.iterations() * 100);
+  bstate.counters["cells"] = double(m.lattice.cells());
+}
+BENCHMARK(BM_RelaxSteps)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RelaxSteps)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace condor

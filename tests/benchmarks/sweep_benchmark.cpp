@@ -6,9 +6,14 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
+#include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "core/analytic_region.h"
 #include "core/energy.h"
@@ -52,14 +57,17 @@ const Fixture& fixture(double scale) {
   return *f;
 }
 
-// Sweeps at a mid-anneal temperature and ranges (acceptance ~0.4), threads = range(0).
-void BM_Sweep(benchmark::State& bench, double scale) {
+// Sweeps at a mid-anneal temperature and ranges (acceptance ~0.4), threads = range(0), with the
+// given trials per cell visit (position, orientation, both): the kernel's default 1/2/1, or the
+// `fast` preset's 1/3/0.
+void BM_Sweep(benchmark::State& bench, double scale, std::array<int, 3> trials_per_visit) {
   const Fixture& f = fixture(scale);
   State s = f.state;
   SweepParams p;
   p.eta = 50.0;
   p.position_range = 5.0;
   p.orientation_range = 0.3;
+  p.trials = trials_per_visit;
   tbb::task_arena arena(int(bench.range(0)));
   std::uint64_t trials = 0, accepted = 0;
   for (auto _ : bench) {
@@ -78,19 +86,53 @@ void BM_Sweep(benchmark::State& bench, double scale) {
       benchmark::Counter(double(f.model.lattice.cells()) * double(bench.iterations()) * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(BM_Sweep, pillar60k, 1.0)
+constexpr std::array<int, 3> kDefaultTrials = {1, 2, 1};
+constexpr std::array<int, 3> kFastTrials = {1, 3, 0};
+BENCHMARK_CAPTURE(BM_Sweep, pillar60k, 1.0, kDefaultTrials)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Sweep, pillar60k_fast_trials, 1.0, kFastTrials)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // Cost growth: ~10k, ~100k, ~1M cells (scale^2 * 59.6k), 2 threads.
-BENCHMARK_CAPTURE(BM_Sweep, cells10k, 0.41)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Sweep, cells100k, 1.295)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Sweep, cells1M, 4.1)
+BENCHMARK_CAPTURE(BM_Sweep, cells10k, 0.41, kDefaultTrials)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Sweep, cells100k, 1.295, kDefaultTrials)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Sweep, cells1M, 4.1, kDefaultTrials)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);
+
+// With CONDOR_BENCH_STAGES set, prints every change of stage with the wall time since the start
+// and the energy, to stderr: where a whole search spends its time. CONDOR_BENCH_STAGES=all
+// prints every report (the energy against time).
+class StageTimer : public Progress {
+ public:
+  explicit StageTimer(bool all) : all_(all) {}
+  void report(const ProgressReport& r) override {
+    if (r.stage == stage_ && !all_) return;
+    stage_ = std::string(r.stage);
+    const double t = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::fprintf(stderr, "%8.1f s  %-34s %6.1f%%  eta %-10.4g acceptance %-5.3f E %.6e\n", t,
+                 stage_.c_str(), 100.0 * r.fraction, r.eta, r.acceptance, r.energy);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool all_;
+  Clock::time_point start_ = Clock::now();
+  std::string stage_;
+};
 
 // A whole search with a preset on the pillar mold at `scale`, once; reports the energy reached.
 // range(0) is the seed.
@@ -100,7 +142,10 @@ void BM_GroundState(benchmark::State& bench, const char* preset, double scale) {
   o.preset = preset;
   o.seed = std::uint64_t(bench.range(0));
   GroundStateResult r;
-  for (auto _ : bench) r = find_ground_state(f.model, f.state, o);
+  const char* stages_env = std::getenv("CONDOR_BENCH_STAGES");
+  StageTimer stages(stages_env != nullptr && std::string(stages_env) == "all");
+  Progress& progress = stages_env != nullptr ? stages : null_progress();
+  for (auto _ : bench) r = find_ground_state(f.model, f.state, o, progress);
   bench.counters["cells"] = double(f.model.lattice.cells());
   bench.counters["energy"] = r.energy.total();
   bench.counters["cells_outside"] = double(r.energy.cells_outside);

@@ -12,6 +12,7 @@ condor_add_test_suite(core_tests
     nematic_order_test.cpp
     relaxer_test.cpp
     rng_test.cpp
+    slot_table_test.cpp
     sweep_test.cpp
     tension_test.cpp
     working_area_mask_test.cpp

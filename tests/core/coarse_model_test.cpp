@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -135,6 +136,50 @@ TEST(CoarseModel, ProlongatedCellsStayInTheWorkingArea) {
     moved_back += (x - 1.3 * fine.lattice.reference_positions.row(c).transpose()).norm() > 1e-6;
   }
   EXPECT_GT(moved_back, 0u);
+}
+
+TEST(CoarseModel, ProlongationKeepsTheDisplacementOfCellsItMovesBackInside) {
+  // A thin slab contracted to 60% in its plane (cells at the ends move by 5 l0) and thickened by
+  // 20%, so that the extrapolated top and bottom layers land beyond the walls. A cell moved back
+  // inside must stay near its contracted place: pulling it back towards its cast site, as the
+  // first multilevel version did, left cells up to several l0 behind their neighbours, and at
+  // 1M cells cost 7x the ground-state energy in stretched springs (docs/annealing.md).
+  const Model fine = make_model(testing::small_box(kL0, 24, 6, 3), testing::params(kL0, 0.5));
+  const CoarseModel coarse = coarsen_model(fine);
+  const Vec3 centre = 0.5 * (fine.lattice.reference_positions.colwise().minCoeff() +
+                             fine.lattice.reference_positions.colwise().maxCoeff())
+                                .transpose();
+  const Eigen::Vector3d scale(0.6, 0.6, 1.2);
+  auto contracted = [&](const Vec3& x) { return Vec3(centre + scale.cwiseProduct(x - centre)); };
+  // The coarse cells stay inside the box (as a coarse solution's do): thickened up to 1 µm from
+  // the walls.
+  const double top = 3 * std::sqrt(2.0) * kL0;
+  State cs = cast_state(coarse.model.lattice, 3);
+  for (Index c = 0; c < cs.positions.rows(); ++c) {
+    Vec3 x = contracted(cs.positions.row(c).transpose());
+    x.z() = std::clamp(x.z(), 1.0, top - 1.0);
+    cs.positions.row(c) = x.transpose();
+    ASSERT_TRUE(fine.working_area.inside(x));
+  }
+  const State fs = prolongate_state(fine, coarse, cs);
+  std::vector<std::uint8_t> is_coarse(fine.lattice.cells(), 0);
+  for (Index f : coarse.fine_of) is_coarse[std::size_t(f)] = 1;
+  std::size_t moved_back = 0;
+  double largest_shift = 0.0, worst_in_plane = 0.0;
+  for (Index c = 0; c < Index(fine.lattice.cells()); ++c) {
+    if (is_coarse[std::size_t(c)]) continue;
+    const Vec3 cast = fine.lattice.reference_positions.row(c).transpose();
+    const Vec3 want = contracted(cast);
+    const Vec3 x = fs.positions.row(c).transpose();
+    EXPECT_TRUE(fine.working_area.inside(x)) << "cell " << c;
+    largest_shift = std::max(largest_shift, (want - cast).head<2>().norm());
+    if ((x - want).norm() < 1e-6 || std::abs(x.z() - want.z()) < 1e-6) continue;
+    ++moved_back;
+    worst_in_plane = std::max(worst_in_plane, (x - want).head<2>().norm());
+  }
+  EXPECT_GT(largest_shift, 4.0 * kL0);
+  EXPECT_GT(moved_back, 10u);
+  EXPECT_LT(worst_in_plane, 0.75 * kL0);
 }
 
 TEST(CoarseModel, RestrictionOfTheCastStateIsACastStateOfTheCoarseLattice) {

@@ -338,6 +338,37 @@ TEST_F(GroundState, MultilevelReportsCoarseLevelsAndCancelsThere) {
   EXPECT_TRUE(rec.saved.empty());
 }
 
+// Two coarse levels: each report names only the level it comes from (the labels of the finer
+// levels it passes through are not appended).
+TEST_F(GroundState, MultilevelLabelsEachReportWithItsOwnLevel) {
+  struct Stages : Progress {
+    std::vector<std::string> seen;
+    void report(const ProgressReport& r) override {
+      if (seen.empty() || seen.back() != r.stage) seen.emplace_back(r.stage);
+    }
+  } stages;
+  const Model m = make_model(testing::small_box(100.0, 9, 9, 5), testing::params(100.0, 0.5));
+  AnnealPreset preset = anneal_preset("fast");
+  preset.multilevel_min_cells = 64;
+  ASSERT_GE(m.lattice.cells() / 8, 64u);  // the first coarse level is coarsened again
+  find_ground_state(m, cast_state(m.lattice, 1), preset, GroundStateOptions{}, stages);
+  // The coarsest level anneals and relaxes once per coarsest-level run (lowest kept), then each
+  // finer level once; levels appear in order, coarsest first.
+  const std::vector<std::string> levels = {", coarse level 2 (4 l0)", ", coarse level 1 (2 l0)",
+                                           ""};
+  std::vector<std::string> want;
+  for (std::size_t i = 0; i < preset.coarsest_runs.size(); ++i) {
+    want.push_back("anneal" + levels[0]);
+    want.push_back("relax" + levels[0]);
+  }
+  for (std::size_t l = 1; l < levels.size(); ++l) {
+    want.push_back("anneal" + levels[l]);
+    want.push_back("relax" + levels[l]);
+  }
+  ASSERT_EQ(preset.coarsest_runs.size(), 3u);
+  EXPECT_EQ(stages.seen, want);
+}
+
 TEST(Presets, AreKnownValidAndImpossibleSchedulesAreRefused) {
   EXPECT_EQ(preset_names(), (std::vector<std::string>{"fast", "paper", "thorough"}));
   for (const auto& name : preset_names()) EXPECT_NO_THROW(validate_preset(anneal_preset(name)));

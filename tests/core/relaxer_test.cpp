@@ -37,7 +37,7 @@ TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
   shape.pillar_x = 700;
   shape.pillar_y = 350;
   const PillarBoxRegion region(shape);
-  const Model m = make_model(region, testing::params(100.0, 0.7));
+  Model m = make_model(region, testing::params(100.0, 0.7));
   State s = cast_state(m.lattice, 12);
   Rng rng(1, 2);
   for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
@@ -50,6 +50,14 @@ TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
   const double scale_x = gx.cwiseAbs().maxCoeff(), scale_s = gs.cwiseAbs().maxCoeff();
   EXPECT_LT((fx - gx).cwiseAbs().maxCoeff(), 1e-12 * scale_x);
   EXPECT_LT((fs - gs).cwiseAbs().maxCoeff(), 1e-12 * scale_s);
+  // Uneven Delta (per-slot Delta in the slot table, core/slot_table.h).
+  Eigen::VectorXd cell_delta(s.positions.rows());
+  for (Eigen::Index c = 0; c < cell_delta.size(); ++c) cell_delta(c) = 0.2 + 0.7 * rng.uniform();
+  set_cell_delta(m.lattice, cell_delta);
+  energy_gradient(m, s, gx, gs);
+  fast_energy_gradient(m, s, fx, fs);
+  EXPECT_LT((fx - gx).cwiseAbs().maxCoeff(), 1e-12 * gx.cwiseAbs().maxCoeff());
+  EXPECT_LT((fs - gs).cwiseAbs().maxCoeff(), 1e-12 * gs.cwiseAbs().maxCoeff());
 }
 
 TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {

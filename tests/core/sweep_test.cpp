@@ -81,30 +81,40 @@ TEST_F(SweepOnPillarBox, KernelEnergyChangeEqualsMoveEnergyChange) {
   // moves of every kind including moves out of the working area (penalty). Relative 1e-12 of the
   // cell's energy scale (plus the penalty when it changes): rounding differs only in the order of
   // a few additions.
-  const AnnealPlan plan = make_anneal_plan(model);
-  State s = cast_state(model.lattice, 9);
-  Rng rng(3, 4);
-  for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
-    s.positions.row(c) +=
-        20.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5).transpose();
-  }
+  // Uniform Delta, then uneven Delta (per-slot Delta in the kernel's slot table).
   int tested = 0;
-  for (Index c = 0; c < Index(model.lattice.cells()); c += 7) {
-    const Vec3 x = s.positions.row(c).transpose();
-    const Vec3 moved =
-        x + 80.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
-    const Vec3 turned = uniform_on_sphere(rng);
-    for (const auto& [xn, sn] :
-         {std::pair{x, turned}, std::pair{moved, Vec3(s.orientations.row(c).transpose())},
-          std::pair{moved, turned}}) {
-      const double want = move_energy_change(model, s, c, xn, sn);
-      const double got = kernel_energy_change(plan, s, c, xn, sn);
-      const double scale = cell_energy(model, s, c) + cell_energy_at(model, s, c, xn, sn);
-      EXPECT_NEAR(got, want, 1e-12 * scale) << "cell " << c;
-      ++tested;
+  for (const bool uneven : {false, true}) {
+    if (uneven) {
+      Eigen::VectorXd cell_delta(Index(model.lattice.cells()));
+      Rng drng(5, 6);
+      for (Index c = 0; c < cell_delta.size(); ++c) cell_delta(c) = 0.1 + 0.8 * drng.uniform();
+      set_cell_delta(model.lattice, cell_delta);
+    }
+    const AnnealPlan plan = make_anneal_plan(model);
+    EXPECT_EQ(plan.slots.uniform(), !uneven);
+    State s = cast_state(model.lattice, 9);
+    Rng rng(3, 4);
+    for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+      s.positions.row(c) +=
+          20.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5).transpose();
+    }
+    for (Index c = 0; c < Index(model.lattice.cells()); c += 7) {
+      const Vec3 x = s.positions.row(c).transpose();
+      const Vec3 moved =
+          x + 80.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+      const Vec3 turned = uniform_on_sphere(rng);
+      for (const auto& [xn, sn] :
+           {std::pair{x, turned}, std::pair{moved, Vec3(s.orientations.row(c).transpose())},
+            std::pair{moved, turned}}) {
+        const double want = move_energy_change(model, s, c, xn, sn);
+        const double got = kernel_energy_change(plan, s, c, xn, sn);
+        const double scale = cell_energy(model, s, c) + cell_energy_at(model, s, c, xn, sn);
+        EXPECT_NEAR(got, want, 1e-12 * scale) << "cell " << c;
+        ++tested;
+      }
     }
   }
-  EXPECT_GT(tested, 100);
+  EXPECT_GT(tested, 200);
 }
 
 TEST_F(SweepOnPillarBox, ColdSweepNeverRaisesTheEnergyAndFixedCellsStay) {

@@ -1,0 +1,47 @@
+#pragma once
+// The lattice's neighbour table laid out for the per-cell kernels (the sweep, core/sweep.h, and
+// the gradient, core/relaxer.h): a fixed kSlotsPadded slots per cell, each slot a neighbour index
+// and a one-byte spring kind, and Delta per slot only when Delta is not uniform. A kernel then
+// reads its cell's row sequentially instead of following neighbour -> spring -> kind, Delta
+// through the spring arrays (random loads; measured in docs/annealing.md, "Fourth pass").
+//
+// Slots keep the lattice's order (Lattice::neighbour), so sums over slots round as before. The
+// padding slots point at the cell itself with kind kSlotEmpty, whose stiffness is 0: they add an
+// exact 0 to every sum and let the loops run over whole SIMD vectors.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/lattice.h"
+#include "core/types.h"
+
+namespace condor {
+
+/// Slots per cell: 18 springs padded to 20 (5 AVX2 vectors of doubles, or 10 SSE2 pairs).
+inline constexpr int kSlotsPadded = 20;
+
+/// Slot kinds: the two spring kinds of SpringKind, and padding.
+inline constexpr std::uint8_t kSlotNearest = 0;
+inline constexpr std::uint8_t kSlotNextNearest = 1;
+inline constexpr std::uint8_t kSlotEmpty = 2;
+
+struct SlotTable {
+  std::vector<Index> neighbour;    ///< #cells * kSlotsPadded; padding: the cell itself
+  std::vector<std::uint8_t> kind;  ///< #cells * kSlotsPadded: kSlotNearest, ..., kSlotEmpty
+  /// Delta_ij per slot, #cells * kSlotsPadded (0 in padding); empty when every spring has
+  /// uniform_delta.
+  std::vector<double> delta;
+  double uniform_delta = 0.0;
+  // Per slot kind (index kind): k_ij / 2, l0_ij and, when Delta is uniform, l0_ij Delta / 2.
+  double half_k[3] = {0.0, 0.0, 0.0};
+  double rest_length[3] = {0.0, 0.0, 0.0};
+  double half_l0_delta[3] = {0.0, 0.0, 0.0};
+
+  bool uniform() const { return delta.empty(); }
+  std::size_t bytes() const;
+};
+
+/// Lay out `lattice`'s neighbour table in slots (parallel over cells).
+SlotTable make_slot_table(const Lattice& lattice);
+
+}  // namespace condor
