@@ -15,7 +15,8 @@ AnnealPreset make_fast() {
   p.name = "fast";
   p.description =
       "design screening: one exponential anneal of 300 sweeps on all cores, then FIRE "
-      "relaxation";
+      "relaxation; from 20,000 cells on, solved first on lattices of twice the spacing (the "
+      "coarsest annealed three times, lowest kept) and refined by a short cool anneal and FIRE";
   AnnealRun r;
   // Measured on the 12k-cell pillar mold (docs/annealing.md): a hot anneal of the cast gel, then
   // FIRE, beats relaxing first and annealing the contracted gel (the orientation pattern freezes

@@ -92,8 +92,9 @@ std::size_t Lattice::bytes() const {
 
 std::size_t estimated_bytes_per_cell() {
   // Lattice: reference position 24, flags 2, 9 springs * 21, neighbour table 1 + 18 * 8.
-  // Solver state: positions and orientations 48, gradient 48, relaxer velocity 48, best state 48.
-  return 24 + 2 + 9 * 21 + 1 + 18 * 8 + 4 * 48;
+  // Solver state: positions and orientations 48, gradient 48, relaxer velocity 48, best state 48;
+  // the kernels' slot table (core/slot_table.h) 20 slots * 5 (uniform Delta).
+  return 24 + 2 + 9 * 21 + 1 + 18 * 8 + 4 * 48 + 20 * 5;
 }
 
 int fcc_colour(const std::array<std::int32_t, 3>& site) {
