@@ -1,6 +1,7 @@
 # libFuzzer targets (CONDOR_FUZZ=ON, clang): mesh loading + checking, design-file parsing.
-# CTest runs each for a fixed number of executions from its committed seed corpus; new inputs go
-# to a scratch corpus in the build folder, never into the source tree.
+# CTest runs each for a fixed number of executions from its committed seed corpus, with a fixed
+# libFuzzer seed so that a run from a clean build folder (CI) is reproducible; new inputs go to a
+# scratch corpus in the build folder, never into the source tree.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "CONDOR_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -12,7 +13,7 @@ function(condor_add_fuzzer name source corpus)
   target_link_libraries(${name} PRIVATE condor::warnings condor::opt ${ARGN})
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
   add_test(NAME ${name}
-           COMMAND ${name} -runs=5000 -max_len=4096 -timeout=20 -rss_limit_mb=2048
+           COMMAND ${name} -seed=1 -runs=5000 -max_len=4096 -timeout=20 -rss_limit_mb=2048
                    ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
 endfunction()
 
