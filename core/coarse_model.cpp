@@ -160,19 +160,14 @@ State prolongate_state(const Model& fine, const CoarseModel& coarse, const State
       q += q.dot(sj) >= 0.0 ? sj : Vec3(-sj);
     };
     Vec3 u_mid = Vec3::Zero(), q_mid = Vec3::Zero(), u_line = Vec3::Zero(), q_line = Vec3::Zero(),
-         u_all = Vec3::Zero(), q_all = Vec3::Zero(), x_inside = Vec3::Zero();
-    int mids = 0, lines = 0, all = 0, inside_count = 0;
+         u_all = Vec3::Zero(), q_all = Vec3::Zero();
+    int mids = 0, lines = 0, all = 0;
     for (int a = 0; a < count; ++a) {
       const Index j = L.neighbour[base + std::size_t(a)];
       if (!placed[std::size_t(j)]) continue;
       const Vec3 xj = L.reference_positions.row(j).transpose();
       u_all += u_of(j);
       add_orientation(q_all, j);
-      const Vec3 xj_now = s.positions.row(j).transpose();
-      if (fine.working_area.inside(xj_now)) {
-        x_inside += xj_now;
-        ++inside_count;
-      }
       ++all;
       for (int b = a + 1; b < count; ++b) {
         const Index k = L.neighbour[base + std::size_t(b)];
@@ -216,18 +211,32 @@ State prolongate_state(const Model& fine, const CoarseModel& coarse, const State
       // its cast site would stretch each of its springs by that much (docs/annealing.md, "Fourth
       // pass"). The cast site is the last resort; it is always inside.
       const Vec3 x = xc + u;
-      auto pulled_inside = [&](const Vec3& target, Vec3& out) {
-        for (int step = 8; step >= 0; --step) {
-          out = target + (double(step) / 8.0) * (x - target);
-          if (fine.working_area.inside(out)) return true;
+      Vec3 at = x;
+      if (!fine.working_area.inside(x)) {
+        // The first of x + (target - x) t, t = 1/8 ... 1, that is inside.
+        auto pull_towards = [&](const Vec3& target) {
+          for (int step = 7; step >= 0; --step) {
+            const Vec3 p = target + (double(step) / 8.0) * (x - target);
+            if (fine.working_area.inside(p)) {
+              at = p;
+              return true;
+            }
+          }
+          return false;
+        };
+        Vec3 sum = Vec3::Zero();
+        int inside = 0;
+        for (int a = 0; a < count; ++a) {
+          const Index j = L.neighbour[base + std::size_t(a)];
+          if (!placed[std::size_t(j)]) continue;
+          const Vec3 xj = s.positions.row(j).transpose();
+          if (!fine.working_area.inside(xj)) continue;
+          sum += xj;
+          ++inside;
         }
-        return false;
-      };
-      Vec3 inside = x;
-      const bool near_neighbours =
-          inside_count > 0 && pulled_inside(x_inside / double(inside_count), inside);
-      if (!near_neighbours && !pulled_inside(xc, inside)) inside = xc;
-      s.positions.row(c) = inside.transpose();
+        if (!(inside > 0 && pull_towards(sum / double(inside)))) pull_towards(xc);
+      }
+      s.positions.row(c) = at.transpose();
     }
     const double norm = q.norm();
     s.orientations.row(c) = norm > 0.0 ? Vec3(q / norm).transpose() : Vec3(1, 0, 0).transpose();

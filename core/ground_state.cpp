@@ -32,18 +32,13 @@ std::uint64_t run_seed(std::uint64_t seed, std::uint32_t run) {
 // Salt of the seeds of the coarse levels, so that they do not replay the fine level's streams.
 constexpr std::uint64_t kCoarseSalt = 0x636f617273652d6cULL;
 
-// Relabels a coarse level's reports ("anneal" -> "anneal, level 2 (2 l0)") and passes
-// cancellation through.
+// Relabels a coarse level's reports ("anneal" -> "anneal, coarse level 1 (2 l0)") and passes
+// cancellation through. It always wraps the caller's progress, never another level's wrapper,
+// so a report carries only its own level's label.
 class LevelProgress final : public Progress {
  public:
-  LevelProgress(Progress& outer, int level) : outer_(outer), level_(level) {}
-  // Only the innermost level labels a report: a coarser level's report passes through the
-  // wrappers of the finer levels above it, and must not collect their labels too.
+  LevelProgress(Progress& outer, int level) : outer_(root_of(outer)), level_(level) {}
   void report(const ProgressReport& r) override {
-    if (r.stage.find(", coarse level ") != std::string_view::npos) {
-      outer_.report(r);
-      return;
-    }
     label_ = std::string(r.stage) + ", coarse level " + std::to_string(level_) + " (" +
              std::to_string(1 << level_) + " l0)";
     ProgressReport copy = r;
@@ -53,6 +48,10 @@ class LevelProgress final : public Progress {
   bool cancelled() const override { return outer_.cancelled(); }
 
  private:
+  static Progress& root_of(Progress& p) {
+    auto* level = dynamic_cast<LevelProgress*>(&p);
+    return level != nullptr ? level->outer_ : p;
+  }
   Progress& outer_;
   int level_;
   std::string label_;

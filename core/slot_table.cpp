@@ -8,10 +8,6 @@
 
 namespace condor {
 
-std::size_t SlotTable::bytes() const {
-  return neighbour.capacity() * sizeof(Index) + kind.capacity() + delta.capacity() * sizeof(double);
-}
-
 SlotTable make_slot_table(const Lattice& L) {
   static_assert(kSlotsPadded >= kMaxNeighbours);
   const std::size_t n = L.cells();

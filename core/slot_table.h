@@ -38,7 +38,6 @@ struct SlotTable {
   double half_l0_delta[3] = {0.0, 0.0, 0.0};
 
   bool uniform() const { return delta.empty(); }
-  std::size_t bytes() const;
 };
 
 /// Lay out `lattice`'s neighbour table in slots (parallel over cells).

@@ -68,6 +68,14 @@ std::string message_of(const std::function<void()>& f) {
   return "(no InvalidInput thrown)";
 }
 
+// Records each stage label once per change of stage.
+struct StageRecorder : Progress {
+  std::vector<std::string> seen;
+  void report(const ProgressReport& r) override {
+    if (seen.empty() || seen.back() != r.stage) seen.emplace_back(r.stage);
+  }
+};
+
 class GroundState : public ::testing::Test {
  protected:
   GroundState() : region(small_pillars()), model(make_model(region, testing::params(100.0, 0.6))) {}
@@ -317,12 +325,7 @@ TEST_F(GroundState, MultilevelStartIsDeterministicAndResumable) {
 }
 
 TEST_F(GroundState, MultilevelReportsCoarseLevelsAndCancelsThere) {
-  struct Stages : Progress {
-    std::vector<std::string> seen;
-    void report(const ProgressReport& r) override {
-      if (seen.empty() || seen.back() != r.stage) seen.emplace_back(r.stage);
-    }
-  } stages;
+  StageRecorder stages;
   const State start = cast_state(model.lattice, 8);
   find_ground_state(model, start, multilevel_fast(), GroundStateOptions{}, stages);
   ASSERT_GE(stages.seen.size(), 4u);
@@ -341,12 +344,7 @@ TEST_F(GroundState, MultilevelReportsCoarseLevelsAndCancelsThere) {
 // Two coarse levels: each report names only the level it comes from (the labels of the finer
 // levels it passes through are not appended).
 TEST_F(GroundState, MultilevelLabelsEachReportWithItsOwnLevel) {
-  struct Stages : Progress {
-    std::vector<std::string> seen;
-    void report(const ProgressReport& r) override {
-      if (seen.empty() || seen.back() != r.stage) seen.emplace_back(r.stage);
-    }
-  } stages;
+  StageRecorder stages;
   const Model m = make_model(testing::small_box(100.0, 9, 9, 5), testing::params(100.0, 0.5));
   AnnealPreset preset = anneal_preset("fast");
   preset.multilevel_min_cells = 64;
