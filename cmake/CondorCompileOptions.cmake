@@ -15,6 +15,11 @@ add_library(condor::opt ALIAS condor_opt)
 # Release: -O3, portable x86-64 unless CONDOR_NATIVE. No -ffast-math: the energy must be exact
 # to 1e-12 relative and bit-reproducible across thread counts.
 target_compile_options(condor_opt INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
+# No multiply-add contraction (GCC contracts by default in C++, Clang within an expression): the
+# kernels' AVX-512, AVX2 and baseline clones (core/lanes.h) and a -march=native build must round
+# every operation identically. No errno from sqrt, so the lane loops vectorise; condor never reads
+# errno.
+target_compile_options(condor_opt INTERFACE -ffp-contract=off -fno-math-errno)
 if(CONDOR_NATIVE)
   target_compile_options(condor_opt INTERFACE -march=native)
 endif()

@@ -89,12 +89,14 @@ AnnealPreset make_thorough() {
   AnnealPreset p;
   p.name = "thorough";
   p.description =
-      "reference quality: three slow exponential anneals with different seeds, each FIRE-relaxed "
-      "to a tight tolerance, lowest kept";
+      "reference quality: three slow exponential anneals with different seeds (step "
+      "proposals), each FIRE-relaxed to a tight tolerance, lowest kept";
   AnnealRun r;
   r.schedule = {ScheduleKind::exponential, 1500, 1e-5};
-  r.proposal = Proposal::cauchy;
-  r.max_position_step = 0.25;  // bounded Lorentzian: unbounded, it tangles (see make_paper)
+  // Step proposals, as `fast`: with the bounded Lorentzian (cap l0/4) the anneal tangled the
+  // 3 x 3 x 3 box at Delta = 0 for 3 of 6 seeds (E 2e2-4e2 per cell), with steps for none of 8
+  // (docs/annealing.md, "Fifth pass"). A reference that can end tangled is no reference.
+  r.proposal = Proposal::step;
   r.range_mode = RangeMode::variable;
   r.trials = {1, 2, 1};
   r.group_moves_per_cell = 0.01;

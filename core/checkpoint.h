@@ -15,7 +15,9 @@ namespace condor {
 // version-1 checkpoint of `fast` would resume a different recipe.
 // 3: `fast` anneals its coarsest level three times and interpolates edge cells differently, so
 // its fine level starts elsewhere.
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// 4: the sweep kernel draws its proposals by inverse CDF, eight cells at a time, and `thorough`
+// uses step proposals, so a resumed run would not end where the run that wrote it would have.
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct AnnealCheckpoint {
   std::uint64_t model_fingerprint = 0;  ///< model_fingerprint() of the model it belongs to

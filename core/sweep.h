@@ -7,6 +7,10 @@
 // joins two cells of one colour, so the cells of a colour do not see each other's moves and are
 // updated concurrently. Cell c's random numbers in sweep k come from the counter-based stream
 // (seed, k, c) (core/rng.h), so the result is bit-identical for any number of threads.
+//
+// Vectorised across cells: the kernel updates eight cells of one colour at once, one per SIMD
+// lane (core/lanes.h), and draws its proposals by inverse CDF so that no lane waits on another's
+// rejection loop. A cell's result does not depend on which lane or thread updates it.
 
 #include <array>
 #include <cmath>
@@ -33,7 +37,8 @@ struct AnnealPlan {
 AnnealPlan make_anneal_plan(const Model& model);
 
 /// The two proposal distributions of the paper: x -> x + r tan(pi (u - 1/2)) (Lorentzian, i.e.
-/// Cauchy) and x -> x + r (u - 1/2) (step), u uniform in [0, 1).
+/// Cauchy) and x -> x + r (u - 1/2) (step), u uniform in (0, 1). An orientation move turns s by
+/// the same variate (range orientation_range) towards a uniformly random direction.
 enum class Proposal : std::uint8_t { cauchy = 0, step = 1 };
 
 enum MoveKind : int { kMovePosition = 0, kMoveOrientation = 1, kMoveBoth = 2 };
@@ -43,8 +48,9 @@ struct SweepParams {
   double position_range = 10.0;    ///< r of position moves, µm, per Cartesian component
   double orientation_range = 0.5;  ///< r of orientation moves, rad
   Proposal proposal = Proposal::cauchy;
-  /// Largest position change per Cartesian component, µm; 0 = unbounded. A draw beyond it is
-  /// redrawn (a truncated, still symmetric proposal, so Metropolis keeps detailed balance).
+  /// Largest position change per Cartesian component, µm; 0 = unbounded. The proposal is
+  /// truncated there (the sweep kernel draws u from the part of (0, 1) that maps inside; group
+  /// moves redraw), still symmetric, so Metropolis keeps detailed balance.
   /// Bounds the Lorentzian tails that let a cell jump past its neighbours (docs/annealing.md).
   double max_position_step = 0.0;
   /// Each trial draws its range from {r, r/10, r/100} with equal probability (the paper's

@@ -38,11 +38,14 @@ class WorkingAreaMask {
     if (!(fx < double(dims_[0]) && fy < double(dims_[1]) && fz < double(dims_[2]))) return false;
     const auto i = static_cast<std::uint64_t>(fx), j = static_cast<std::uint64_t>(fy),
                k = static_cast<std::uint64_t>(fz);
-    const std::uint64_t bit = (k * dims_[1] + j) * dims_[0] + i;
-    return (bits_[bit >> 6] >> (bit & 63)) & 1u;
+    return voxel_inside((k * dims_[1] + j) * dims_[0] + i);
   }
 
   bool is_everywhere() const { return everywhere_; }
+  /// The voxel test of inside() on its own, for callers that compute the voxel index themselves
+  /// (the sweep kernel, eight cells at a time): voxel (i, j, k) is bit (k dims(1) + j) dims(0) + i.
+  bool voxel_inside(std::uint64_t bit) const { return (bits_[bit >> 6] >> (bit & 63)) & 1u; }
+  double inv_voxel() const { return inv_voxel_; }
   double voxel() const { return voxel_; }
   const Vec3& origin() const { return origin_; }
   std::uint64_t dims(int axis) const { return dims_[std::size_t(axis)]; }

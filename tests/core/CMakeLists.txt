@@ -8,6 +8,7 @@ condor_add_test_suite(core_tests
     deformation_test.cpp
     energy_test.cpp
     ground_state_test.cpp
+    lanes_test.cpp
     lattice_test.cpp
     nematic_order_test.cpp
     relaxer_test.cpp

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "core/analytic_region.h"
 #include "core/energy.h"
@@ -182,6 +185,60 @@ TEST_F(SweepOnPillarBox, BoundedCauchyProposalsNeverStepBeyondTheCap) {
   EXPECT_GT((free.positions - start.positions).cwiseAbs().maxCoeff(), 100.0);
   p.max_position_step = 9.0;  // below range / 4: the redraw loop could be slow
   EXPECT_THROW(sweep(plan, capped, p), InvalidInput);
+}
+
+// Kolmogorov-Smirnov distance between the sample and a CDF.
+template <class Cdf>
+double ks_distance(std::vector<double> sample, Cdf cdf) {
+  std::sort(sample.begin(), sample.end());
+  const double n = double(sample.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < sample.size(); ++i) {
+    const double f = cdf(sample[i]);
+    d = std::max({d, f - double(i) / n, double(i + 1) / n - f});
+  }
+  return d;
+}
+
+TEST_F(SweepOnPillarBox, PositionProposalsFollowTheirTruncatedDistributions) {
+  // Hot sweep (every trial accepted), one position trial per cell, one range: each movable
+  // cell's displacement components are draws of the proposal. The kernel draws the capped
+  // Lorentzian by inverse CDF, so check the law itself: F(d) = (atan(d/r) + atan(c/r)) /
+  // (2 atan(c/r)) on [-c, c]; the step proposal is uniform on [-r/2, r/2]. KS critical value
+  // at 0.1%: 1.95 / sqrt(n).
+  const AnnealPlan plan = make_anneal_plan(model);
+  const State start = cast_state(model.lattice, 3);
+  SweepParams p;
+  p.eta = 1e300;
+  p.three_scales = false;
+  p.trials = {1, 0, 0};
+  const auto displacements = [&](const SweepParams& params) {
+    State s = start;
+    sweep(plan, s, params);
+    std::vector<double> d;
+    for (Index c = 0; c < Index(model.lattice.cells()); ++c) {
+      if (model.lattice.fixed[std::size_t(c)]) continue;
+      for (int a = 0; a < 3; ++a) d.push_back(s.positions(c, a) - start.positions(c, a));
+    }
+    return d;
+  };
+  const double r = 40.0, cap = 12.0;
+  p.proposal = Proposal::cauchy;
+  p.position_range = r;
+  p.max_position_step = cap;
+  const std::vector<double> capped = displacements(p);
+  const double critical = 1.95 / std::sqrt(double(capped.size()));
+  const double a = std::atan(cap / r);
+  const auto truncated_cauchy = [&](double d) { return (std::atan(d / r) + a) / (2.0 * a); };
+  EXPECT_LT(ks_distance(capped, truncated_cauchy), critical);
+  // Power: the untruncated law is far off.
+  const auto cauchy = [&](double d) { return 0.5 + std::atan(d / r) / std::numbers::pi; };
+  EXPECT_GT(ks_distance(capped, cauchy), 10.0 * critical);
+  p.max_position_step = 0.0;
+  EXPECT_LT(ks_distance(displacements(p), cauchy), critical);
+  p.proposal = Proposal::step;
+  const auto uniform = [&](double d) { return std::clamp(d / r + 0.5, 0.0, 1.0); };
+  EXPECT_LT(ks_distance(displacements(p), uniform), critical);
 }
 
 TEST_F(SweepOnPillarBox, BitIdenticalForOneAndTwoThreads) {

@@ -1,0 +1,175 @@
+#pragma once
+// Eight independent lanes of double-precision arithmetic for the sweep kernel (core/sweep.cpp),
+// which updates eight cells of one colour at once, one per lane.
+//
+// Written with GCC/Clang vector extensions, so one source compiles to AVX-512 (one register per
+// lane vector), AVX2 (two) or SSE2 (four) in the kernel's target clones. Every lane operation is
+// an IEEE operation on that lane alone and the build disables multiply-add contraction
+// (-ffp-contract=off, cmake/CondorCompileOptions.cmake), so a lane's result is the same on every
+// instruction set and does not depend on what the other lanes hold.
+//
+// All functions are always inlined: each clone of the kernel compiles them for its own ISA.
+
+#include <cstdint>
+#include <cstring>
+
+#include "core/rng.h"
+
+// Lane vectors are passed by value only between always-inlined functions, so GCC's note that
+// their ABI differs between ISA levels (-Wpsabi) does not apply.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace condor::lanes {
+
+inline constexpr int kWidth = 8;
+
+using Doubles = double __attribute__((vector_size(8 * kWidth)));
+using Words = std::uint64_t __attribute__((vector_size(8 * kWidth)));
+using Masks = std::int64_t __attribute__((vector_size(8 * kWidth)));  ///< lane true = -1, false = 0
+
+#define CONDOR_LANES_INLINE [[gnu::always_inline]] inline
+
+CONDOR_LANES_INLINE Doubles broadcast(double v) {
+  return Doubles{v, v, v, v, v, v, v, v};
+}
+CONDOR_LANES_INLINE Words broadcast_word(std::uint64_t v) {
+  return Words{v, v, v, v, v, v, v, v};
+}
+CONDOR_LANES_INLINE Doubles load(const double* p) {
+  Doubles v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+CONDOR_LANES_INLINE void store(double* p, Doubles v) {
+  std::memcpy(p, &v, sizeof v);
+}
+CONDOR_LANES_INLINE Doubles select(Masks m, Doubles a, Doubles b) {
+  return m ? a : b;
+}
+CONDOR_LANES_INLINE Words select(Masks m, Words a, Words b) {
+  return m ? a : b;
+}
+CONDOR_LANES_INLINE bool any(Masks m) {
+  std::int64_t r = 0;
+  for (int l = 0; l < kWidth; ++l) r |= m[l];
+  return r != 0;
+}
+CONDOR_LANES_INLINE int count(Masks m) {
+  int n = 0;
+  for (int l = 0; l < kWidth; ++l) n += m[l] != 0;
+  return n;
+}
+CONDOR_LANES_INLINE Doubles as_doubles(Words w) {
+  Doubles d;
+  std::memcpy(&d, &w, sizeof d);
+  return d;
+}
+CONDOR_LANES_INLINE Words as_words(Doubles d) {
+  Words w;
+  std::memcpy(&w, &d, sizeof w);
+  return w;
+}
+
+/// Eight SplitMix64 streams (core/rng.h), one per lane. next(m) advances only the lanes of m,
+/// so each lane draws exactly the sequence a scalar Rng with the same state would.
+struct Rngs {
+  Words state;
+
+  CONDOR_LANES_INLINE Words next(Masks m) {
+    state += select(m, broadcast_word(Rng::kGamma), broadcast_word(0));
+    Words z = state;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1) with 53 bits: Rng::uniform.
+  CONDOR_LANES_INLINE Doubles uniform(Masks m) { return to_unit53(next(m)); }
+
+  [[gnu::always_inline]] static inline Doubles to_unit53(Words w) {
+    using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
+    // < 2^53, so the signed conversion is exact (and has an instruction on every ISA level).
+    return __builtin_convertvector(Signed(w >> 11), Doubles) * 0x1.0p-53;
+  }
+};
+
+/// exp(x) for x in [-700, 0], to 1 ulp; lanes outside are clamped into it (NaN stays NaN).
+/// Used only for the Metropolis test u < exp(-dE / eta), whose u is a multiple of 2^-53, so the
+/// clamp at -700 (exp = 1e-304) never changes a decision except for u = 0 exactly.
+/// Cody-Waite reduction x = n ln2 + r, |r| <= ln2 / 2, and the Taylor series of exp(r) to r^13
+/// (truncation below 5e-18 relative).
+CONDOR_LANES_INLINE Doubles exp_nonpositive(Doubles x) {
+  x = select(x < broadcast(-700.0), broadcast(-700.0), x);
+  x = select(x > broadcast(0.0), broadcast(0.0), x);
+  constexpr double kLog2e = 1.4426950408889634;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 significant bits: n * hi is exact
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer in the low bits
+  const Doubles t = x * kLog2e + kShifter;
+  const Doubles n = t - kShifter;
+  const Doubles r = (x - n * kLn2Hi) - n * kLn2Lo;
+  // Horner, 1/13! ... 1/1!, 1.
+  Doubles p = broadcast(1.0 / 6227020800.0);
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  // 2^n from the low bits of t, which hold n (-1010 <= n <= 0) in two's complement.
+  const Words two_n = (as_words(t) + 1023) << 52;
+  return p * as_doubles(two_n);
+}
+
+/// The two 32-bit halves of each word as uniforms (k + 1/2) 2^-32 in (0, 1): a grid symmetric
+/// about 1/2, so u - 1/2 is odd-symmetric and never +-1/2.
+CONDOR_LANES_INLINE void split_uniforms(Words w, Doubles& high, Doubles& low) {
+  using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
+  high = (__builtin_convertvector(Signed(w >> 32), Doubles) + 0.5) * 0x1.0p-32;
+  low = (__builtin_convertvector(Signed(w & 0xffffffffULL), Doubles) + 0.5) * 0x1.0p-32;
+}
+
+/// tan(pi v) for v in (-1/2, 1/2): the standard Cauchy variate of inverse CDF at u = v + 1/2
+/// (no rejection loop, so all lanes finish together). Exactly odd in v. 1 ulp of the argument
+/// reduction y = pi min(|v|, 1/2 - |v|) <= pi/4 (1/2 - |v| is exact for |v| >= 1/4) and the
+/// Taylor series of sin y (to y^15) and cos y (to y^16), both truncated below 6e-17; then
+/// tan = sin / cos, or cos / sin for |v| > 1/4. Within 6e-16 relative of tan(pi v).
+CONDOR_LANES_INLINE Doubles tan_pi(Doubles v) {
+  const Masks negative = v < 0.0;
+  const Doubles av = select(negative, -v, v);
+  const Masks far = av > 0.25;
+  const Doubles y = 3.14159265358979323846 * select(far, 0.5 - av, av);
+  const Doubles y2 = y * y;
+  Doubles sin = broadcast(-1.0 / 1307674368000.0);  // -1/15!
+  sin = sin * y2 + 1.0 / 6227020800.0;
+  sin = sin * y2 - 1.0 / 39916800.0;
+  sin = sin * y2 + 1.0 / 362880.0;
+  sin = sin * y2 - 1.0 / 5040.0;
+  sin = sin * y2 + 1.0 / 120.0;
+  sin = sin * y2 - 1.0 / 6.0;
+  sin = (sin * y2 + 1.0) * y;
+  Doubles cos = broadcast(1.0 / 20922789888000.0);  // 1/16!
+  cos = cos * y2 - 1.0 / 87178291200.0;
+  cos = cos * y2 + 1.0 / 479001600.0;
+  cos = cos * y2 - 1.0 / 3628800.0;
+  cos = cos * y2 + 1.0 / 40320.0;
+  cos = cos * y2 - 1.0 / 720.0;
+  cos = cos * y2 + 1.0 / 24.0;
+  cos = cos * y2 - 0.5;
+  cos = cos * y2 + 1.0;
+  const Doubles t = select(far, cos, sin) / select(far, sin, cos);
+  return select(negative, -t, t);
+}
+
+#undef CONDOR_LANES_INLINE
+
+}  // namespace condor::lanes
+
+#pragma GCC diagnostic pop

@@ -1,0 +1,128 @@
+#include "core/lanes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#pragma GCC diagnostic ignored "-Wpsabi"  // lane vectors by value in a test, as in the kernel
+
+namespace condor::lanes {
+namespace {
+
+TEST(Lanes, EachStreamDrawsWhatAScalarRngDraws) {
+  Rng scalar[kWidth];
+  Rngs lanes{};
+  for (int l = 0; l < kWidth; ++l) {
+    scalar[l] = Rng(11, std::uint64_t(100 + l));
+    lanes.state[l] = scalar[l].state();
+  }
+  // Lanes advance only under their mask: odd lanes draw every time, even lanes every third.
+  for (int k = 0; k < 300; ++k) {
+    Masks m;
+    for (int l = 0; l < kWidth; ++l) m[l] = (l % 2 == 1 || k % 3 == 0) ? -1 : 0;
+    const Words w = lanes.next(m);
+    for (int l = 0; l < kWidth; ++l) {
+      if (m[l]) {
+        ASSERT_EQ(w[l], scalar[l].next_u64()) << "lane " << l << " draw " << k;
+      }
+    }
+  }
+  for (int l = 0; l < kWidth; ++l) EXPECT_EQ(lanes.state[l], scalar[l].state());
+}
+
+TEST(Lanes, UniformEqualsTheScalarUniform) {
+  Rng scalar(3, 9);
+  Rngs lanes{};
+  for (int l = 0; l < kWidth; ++l) lanes.state[l] = scalar.state();
+  const Masks all = Masks(broadcast(0.0) == 0.0);
+  for (int k = 0; k < 1000; ++k) {
+    const Doubles u = lanes.uniform(all);
+    const double expected = scalar.uniform();
+    for (int l = 0; l < kWidth; ++l) ASSERT_EQ(u[l], expected);
+  }
+}
+
+// exp to 2 ulp over the whole range it serves, lane by lane, with a different x in each lane.
+TEST(Lanes, ExpNonpositiveIsWithinTwoUlpOfStdExp) {
+  double worst = 0.0;
+  const int n = 200000;
+  for (int k = 0; k < n; k += kWidth) {
+    Doubles x;
+    for (int l = 0; l < kWidth; ++l) x[l] = -700.0 * double(k + l) / double(n);
+    const Doubles e = exp_nonpositive(x);
+    for (int l = 0; l < kWidth; ++l) {
+      const double ref = std::exp(x[l]);
+      worst = std::max(worst, std::abs(e[l] - ref) / ref);
+    }
+  }
+  EXPECT_LT(worst, 2.0 * std::numeric_limits<double>::epsilon()) << "worst relative error";
+}
+
+TEST(Lanes, ExpNonpositiveEdgeCases) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const Doubles x = {0.0, -0.0, -1e-300, -700.0, -800.0, -inf, nan, 5.0};
+  const Doubles e = exp_nonpositive(x);
+  EXPECT_EQ(e[0], 1.0);
+  EXPECT_EQ(e[1], 1.0);
+  EXPECT_EQ(e[2], 1.0);
+  EXPECT_NEAR(e[3], std::exp(-700.0), 2e-16 * std::exp(-700.0));
+  EXPECT_EQ(e[4], e[3]) << "clamped at -700";
+  EXPECT_EQ(e[5], e[3]) << "clamped at -700";
+  EXPECT_TRUE(std::isnan(e[6])) << "NaN must stay NaN, so a NaN energy change is rejected";
+  EXPECT_EQ(e[7], 1.0) << "clamped at 0";
+}
+
+TEST(Lanes, TanPiIsOddAndWithinFourUlpOfTan) {
+  // Where tan(pi v) in double is itself accurate (|v| <= 0.4: the argument pi v rounds by
+  // 1.1e-16 relative and tan's condition number there is < 4), tan_pi agrees to 4 ulp; it is
+  // exactly odd, and finite up to the grid's extreme v = +-(1/2 - 2^-33).
+  double worst = 0.0;
+  Rng rng(5, 0);
+  for (int k = 0; k < 20000; ++k) {
+    Doubles v;
+    for (int l = 0; l < kWidth; ++l) v[l] = 0.8 * (rng.uniform() - 0.5);
+    const Doubles t = tan_pi(v), t_neg = tan_pi(-v);
+    for (int l = 0; l < kWidth; ++l) {
+      ASSERT_EQ(t_neg[l], -t[l]);
+      const double ref = std::tan(3.14159265358979323846 * v[l]);
+      if (ref != 0.0) worst = std::max(worst, std::abs(t[l] - ref) / std::abs(ref));
+    }
+  }
+  EXPECT_LT(worst, 4.0 * std::numeric_limits<double>::epsilon());
+  const double edge = 0.5 - 0x1.0p-33;
+  const Doubles t = tan_pi(Doubles{edge, -edge, 0.25, -0.25, 0.0, 0.125, 0.375, 1e-9});
+  EXPECT_TRUE(std::isfinite(t[0]));
+  EXPECT_NEAR(t[0], 1.0 / (3.14159265358979323846 * 0x1.0p-33), 1e-6 * t[0]);
+  EXPECT_EQ(t[1], -t[0]);
+  EXPECT_NEAR(t[2], 1.0, 2e-16);
+  EXPECT_EQ(t[4], 0.0);
+  EXPECT_NEAR(t[5], std::sqrt(2.0) - 1.0, 4e-16);
+  EXPECT_NEAR(t[6], std::sqrt(2.0) + 1.0, 1e-15);
+  EXPECT_NEAR(t[7], 3.14159265358979323846e-9, 1e-24);
+}
+
+TEST(Lanes, SplitUniformsAreSymmetricAboutOneHalf) {
+  Doubles high, low;
+  split_uniforms(Words{0, ~0ULL, 0xffffffffULL, 0xffffffff00000000ULL, 0, 0, 0, 0}, high, low);
+  EXPECT_EQ(high[0], 0x1.0p-33);
+  EXPECT_EQ(low[0], 0x1.0p-33);
+  EXPECT_EQ(high[1], 1.0 - 0x1.0p-33);
+  EXPECT_EQ(low[1], 1.0 - 0x1.0p-33);
+  EXPECT_EQ(high[2] - 0.5, -(low[2] - 0.5));
+  EXPECT_EQ(high[3] - 0.5, -(low[3] - 0.5));
+}
+
+TEST(Lanes, SelectAnyAndCount) {
+  const Masks m = {-1, 0, 0, -1, 0, 0, 0, -1};
+  EXPECT_TRUE(any(m));
+  EXPECT_EQ(count(m), 3);
+  EXPECT_FALSE(any(Masks{}));
+  const Doubles a = broadcast(1.0), b = broadcast(2.0);
+  const Doubles s = select(m, a, b);
+  for (int l = 0; l < kWidth; ++l) EXPECT_EQ(s[l], m[l] ? 1.0 : 2.0);
+}
+
+}  // namespace
+}  // namespace condor::lanes
