@@ -6,7 +6,8 @@
 // lane vector), AVX2 (two) or SSE2 (four) in the kernel's target clones. Every lane operation is
 // an IEEE operation on that lane alone and the build disables multiply-add contraction
 // (-ffp-contract=off, cmake/CondorCompileOptions.cmake), so a lane's result is the same on every
-// instruction set and does not depend on what the other lanes hold.
+// instruction set and does not depend on what the other lanes hold. (The per-sweep constants of
+// the sweep kernel use libm's atan, which glibc does not promise to round alike on every CPU.)
 //
 // All functions are always inlined: each clone of the kernel compiles them for its own ISA.
 
@@ -93,9 +94,9 @@ struct Rngs {
   }
 };
 
-/// exp(x) for x in [-700, 0], to 1 ulp; lanes outside are clamped into it (NaN stays NaN).
-/// Used only for the Metropolis test u < exp(-dE / eta), whose u is a multiple of 2^-53, so the
-/// clamp at -700 (exp = 1e-304) never changes a decision except for u = 0 exactly.
+/// exp(x) for x in [-700, 0], within 2 ulp (about 1 measured); lanes outside are clamped into it
+/// (NaN stays NaN). Used only for the Metropolis test u < exp(-dE / eta), whose u is a multiple of
+/// 2^-53, so the clamp at -700 (exp = 1e-304) never changes a decision except for u = 0 exactly.
 /// Cody-Waite reduction x = n ln2 + r, |r| <= ln2 / 2, and the Taylor series of exp(r) to r^13
 /// (truncation below 5e-18 relative).
 CONDOR_LANES_INLINE Doubles exp_nonpositive(Doubles x) {

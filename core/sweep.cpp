@@ -26,7 +26,7 @@ constexpr int kSlots = kMaxNeighbours;  // stride of the lattice's neighbour tab
 // cell can fill; slots 18 and 19 are always padding (an exact 0 in every sum).
 constexpr int kLaneSlots = kMaxNeighbours;
 static_assert(kLaneSlots % 2 == 0 && kLaneSlots <= kSlotsPadded);
-constexpr double kTinyLength = 1e-300;
+constexpr double kTinyLength = 1e-300;  // µm; far below any length a state can have
 using lanes::Doubles;
 using lanes::kWidth;
 using lanes::load;
@@ -34,8 +34,7 @@ using lanes::Masks;
 using lanes::Rngs;
 using lanes::store;
 using lanes::Words;
-#define CONDOR_SWEEP_INLINE \
-  [[gnu::always_inline]] inline  // µm; far below any length a state can have
+#define CONDOR_SWEEP_INLINE [[gnu::always_inline]] inline
 // Salts that separate the random streams of the sweep kernel, group moves and samples.
 constexpr std::uint64_t kGroupSalt = 0x67726f75702d6d76ULL;
 constexpr std::uint64_t kSampleSalt = 0x73616d706c652d64ULL;
@@ -326,8 +325,6 @@ struct Kernel {
   ScaledRanges position = scaled_ranges(p.position_range, p.max_position_step);
   ScaledRanges orientation = scaled_ranges(p.orientation_range, 0.0);
 
-  double pen(const Vec3& x) const { return mask.inside(x) ? 0.0 : penalty; }
-
   // x + d for the lanes of m: the lanes' scales and d_x from one draw, d_y and d_z from another.
   CONDOR_SWEEP_INLINE LanePoints trial_position(Rngs& rng, Masks m, const LanePoints& x,
                                                 LaneScales& k) const {
@@ -391,7 +388,7 @@ struct Kernel {
     LaneCache cur, trial;
     LanePoints x, s;
     Rngs rng;
-    Masks movable, all;
+    Masks movable{}, all{};
     for (int l = 0; l < kWidth; ++l) {
       const Index c = cells[l < count ? l : 0];  // an idle lane repeats lane 0, never written
       gather(T, st, c, l, nb);
@@ -470,8 +467,9 @@ struct Kernel {
 // register per lane vector), AVX2 (two) and baseline x86-64 (SSE2, four), the clone picked once at
 // load time from the CPU (GCC/Clang function multiversioning), so a portable build still uses the
 // widest vectors the machine has. The build disables multiply-add contraction and lane code never
-// mixes lanes or reorders a sum, so all clones round every operation identically and results are
-// bit-identical across machines (core/lanes.h).
+// mixes lanes or reorders a sum, so all clones round every operation identically: results are
+// bit-identical across instruction sets, as far as libm (atan of the per-sweep constants, exp of
+// group moves) rounds alike on the machines compared (core/lanes.h).
 #if defined(__x86_64__) && !defined(__AVX2__)
 [[gnu::target_clones("arch=x86-64-v4", "avx2", "default")]]
 #endif
@@ -660,7 +658,7 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
     Index cells[kWidth];
     LanePoints x, s;
     Rngs rng;
-    Masks all, movable;
+    Masks all{}, movable{};
     for (int l = 0; l < kWidth; ++l) {
       const auto c = Index((first + std::size_t(l < count ? l : 0)) * n / samples);
       cells[l] = c;
@@ -685,8 +683,11 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
     lanes::split_uniforms(draw, unused, u);
     const LanePoints s_new = kernel.trial_orientation(rng, all, s, u, k);
     const Doubles e_ori = energy_from_cache(nb, cur, s_new, pen_x);
-    LaneScales position_scales;  // drawn afresh: the sampled position move has its own scale
-    const LanePoints x_new = kernel.trial_position(rng, movable, x, position_scales);
+    // The position sample draws a scale of its own, and the both sample pairs that move with the
+    // orientation sample's turn, so its two changes can have different scales (a sweep's both
+    // trial uses one). The samples only set the initial eta (find_initial_eta).
+    LaneScales move_scales;
+    const LanePoints x_new = kernel.trial_position(rng, movable, x, move_scales);
     fill_cache(nb, x_new, trial);
     const Doubles pen_new = kernel.pen(x_new, movable);
     const Doubles e_pos = energy_from_cache(nb, trial, s, pen_new);
@@ -706,24 +707,41 @@ double kernel_energy_change(const AnnealPlan& plan, const State& state, Index ce
   const Model& m = *plan.model;
   const SweepParams params;
   const Kernel kernel{m.lattice, plan.slots, m.working_area, m.penalty, params};
+  // The cell goes into lane cell mod 8 and other cells, unmoved, into the other lanes, so that a
+  // lane mixed up anywhere in the kernel shows in the result.
+  const int target = int(cell % kWidth);
+  const auto n = std::int64_t(m.lattice.cells());
   LaneNeighbourhood nb;
   LaneCache cur, trial;
-  for (int l = 0; l < kWidth; ++l) gather(plan.slots, state, cell, l, nb);
+  LanePoints x0, s0, x1, s1;
+  for (int l = 0; l < kWidth; ++l) {
+    const auto c = l == target ? cell : Index((std::int64_t(cell) + 7 * (l + 1)) % n);
+    gather(plan.slots, state, c, l, nb);
+    x0.x[l] = state.positions(c, 0);
+    x0.y[l] = state.positions(c, 1);
+    x0.z[l] = state.positions(c, 2);
+    s0.x[l] = state.orientations(c, 0);
+    s0.y[l] = state.orientations(c, 1);
+    s0.z[l] = state.orientations(c, 2);
+  }
   finish_gather(plan.slots, nb);
-  const auto lane_points = [](const Vec3& v) {
-    return LanePoints{lanes::broadcast(v.x()), lanes::broadcast(v.y()), lanes::broadcast(v.z())};
-  };
-  const Vec3 x0 = state.positions.row(cell).transpose();
-  const LanePoints x0_lanes = lane_points(x0);
+  x1 = x0;
+  s1 = s0;
+  x1.x[target] = x.x();
+  x1.y[target] = x.y();
+  x1.z[target] = x.z();
+  s1.x[target] = s.x();
+  s1.y[target] = s.y();
+  s1.z[target] = s.z();
   const Masks all = Masks(lanes::broadcast(0.0) == 0.0);
-  fill_cache(nb, x0_lanes, cur);
-  const Doubles pen0 = kernel.pen(x0_lanes, all);
-  const Doubles e0 =
-      energy_from_cache(nb, cur, lane_points(state.orientations.row(cell).transpose()), pen0);
-  if (x == x0) return (energy_from_cache(nb, cur, lane_points(s), pen0) - e0)[0];
-  const LanePoints x_lanes = lane_points(x);
-  fill_cache(nb, x_lanes, trial);
-  return (energy_from_cache(nb, trial, lane_points(s), kernel.pen(x_lanes, all)) - e0)[0];
+  fill_cache(nb, x0, cur);
+  const Doubles pen0 = kernel.pen(x0, all);
+  const Doubles e0 = energy_from_cache(nb, cur, s0, pen0);
+  if (x == state.positions.row(cell).transpose()) {
+    return (energy_from_cache(nb, cur, s1, pen0) - e0)[target];
+  }
+  fill_cache(nb, x1, trial);
+  return (energy_from_cache(nb, trial, s1, kernel.pen(x1, all)) - e0)[target];
 }
 
 }  // namespace condor

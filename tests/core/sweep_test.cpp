@@ -241,6 +241,31 @@ TEST_F(SweepOnPillarBox, PositionProposalsFollowTheirTruncatedDistributions) {
   EXPECT_LT(ks_distance(displacements(p), uniform), critical);
 }
 
+TEST_F(SweepOnPillarBox, ResultDoesNotDependOnWhichCellsShareAVector) {
+  // The kernel updates eight cells of a colour at once. Rotating each colour's cell list by 3
+  // regroups every cell with other lane mates (and puts different cells in the short last
+  // group); the cells of a colour share no spring, so the state must be bit-identical.
+  const AnnealPlan plan = make_anneal_plan(model);
+  AnnealPlan rotated = make_anneal_plan(model);
+  for (auto& cells : rotated.colour_cells) {
+    std::rotate(cells.begin(),
+                cells.begin() + std::ptrdiff_t(std::min<std::size_t>(3, cells.size())),
+                cells.end());
+  }
+  State a = cast_state(model.lattice, 5), b = a;
+  SweepParams p;
+  p.eta = 50.0;
+  p.position_range = 5.0;
+  p.max_position_step = 4.0;
+  for (int k = 0; k < 3; ++k, ++p.sweep) {
+    const SweepStats sa = sweep(plan, a, p), sb = sweep(rotated, b, p);
+    EXPECT_EQ(sa.accepted, sb.accepted);
+  }
+  EXPECT_TRUE(a.positions == b.positions);
+  EXPECT_TRUE(a.orientations == b.orientations);
+  EXPECT_FALSE(a.positions == cast_state(model.lattice, 5).positions) << "the sweeps moved cells";
+}
+
 TEST_F(SweepOnPillarBox, BitIdenticalForOneAndTwoThreads) {
   const AnnealPlan plan = make_anneal_plan(model);
   State a = cast_state(model.lattice, 4), b = a;
