@@ -125,6 +125,19 @@ CONDOR_SWEEP_INLINE LanePoints select(Masks m, const LanePoints& a, const LanePo
   return {lanes::select(m, a.x, b.x), lanes::select(m, a.y, b.y), lanes::select(m, a.z, b.z)};
 }
 
+// Lane l of p <- the point (x, y, z) at v.
+CONDOR_SWEEP_INLINE void set_lane(LanePoints& p, int l, const double* v) {
+  p.x[l] = v[0];
+  p.y[l] = v[1];
+  p.z[l] = v[2];
+}
+
+// Lane l of x and s <- cell c's position and orientation.
+CONDOR_SWEEP_INLINE void load_cell(const State& st, Index c, int l, LanePoints& x, LanePoints& s) {
+  set_lane(x, l, st.positions.data() + 3 * std::size_t(c));
+  set_lane(s, l, st.orientations.data() + 3 * std::size_t(c));
+}
+
 // Lane l <- cell c's neighbourhood: positions and orientations of its neighbours, and its slot
 // kinds (finish_gather turns them into the per-slot constants).
 CONDOR_SWEEP_INLINE void gather(const SlotTable& T, const State& st, Index c, int l,
@@ -392,13 +405,7 @@ struct Kernel {
     for (int l = 0; l < kWidth; ++l) {
       const Index c = cells[l < count ? l : 0];  // an idle lane repeats lane 0, never written
       gather(T, st, c, l, nb);
-      const std::size_t i = 3 * std::size_t(c);
-      x.x[l] = st.positions.data()[i];
-      x.y[l] = st.positions.data()[i + 1];
-      x.z[l] = st.positions.data()[i + 2];
-      s.x[l] = st.orientations.data()[i];
-      s.y[l] = st.orientations.data()[i + 1];
-      s.z[l] = st.orientations.data()[i + 2];
+      load_cell(st, c, l, x, s);
       rng.state[l] = Rng(p.seed, stream_id(p.sweep, std::uint64_t(c))).state();
       all[l] = l < count ? -1 : 0;
       movable[l] = all[l] & (L.fixed[std::size_t(c)] != 0 ? 0 : -1);
@@ -663,12 +670,7 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
       const auto c = Index((first + std::size_t(l < count ? l : 0)) * n / samples);
       cells[l] = c;
       gather(plan.slots, state, c, l, nb);
-      x.x[l] = state.positions(c, 0);
-      x.y[l] = state.positions(c, 1);
-      x.z[l] = state.positions(c, 2);
-      s.x[l] = state.orientations(c, 0);
-      s.y[l] = state.orientations(c, 1);
-      s.z[l] = state.orientations(c, 2);
+      load_cell(state, c, l, x, s);
       rng.state[l] = Rng(params.seed ^ kSampleSalt, std::uint64_t(c)).state();
       all[l] = l < count ? -1 : 0;
       movable[l] = all[l] & (L.fixed[std::size_t(c)] != 0 ? 0 : -1);
@@ -717,22 +719,13 @@ double kernel_energy_change(const AnnealPlan& plan, const State& state, Index ce
   for (int l = 0; l < kWidth; ++l) {
     const auto c = l == target ? cell : Index((std::int64_t(cell) + 7 * (l + 1)) % n);
     gather(plan.slots, state, c, l, nb);
-    x0.x[l] = state.positions(c, 0);
-    x0.y[l] = state.positions(c, 1);
-    x0.z[l] = state.positions(c, 2);
-    s0.x[l] = state.orientations(c, 0);
-    s0.y[l] = state.orientations(c, 1);
-    s0.z[l] = state.orientations(c, 2);
+    load_cell(state, c, l, x0, s0);
   }
   finish_gather(plan.slots, nb);
   x1 = x0;
   s1 = s0;
-  x1.x[target] = x.x();
-  x1.y[target] = x.y();
-  x1.z[target] = x.z();
-  s1.x[target] = s.x();
-  s1.y[target] = s.y();
-  s1.z[target] = s.z();
+  set_lane(x1, target, x.data());
+  set_lane(s1, target, s.data());
   const Masks all = Masks(lanes::broadcast(0.0) == 0.0);
   fill_cache(nb, x0, cur);
   const Doubles pen0 = kernel.pen(x0, all);
