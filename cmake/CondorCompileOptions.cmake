@@ -16,8 +16,8 @@ add_library(condor::opt ALIAS condor_opt)
 # to 1e-12 relative and bit-reproducible across thread counts.
 target_compile_options(condor_opt INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 # No multiply-add contraction (GCC contracts by default in C++, Clang within an expression): the
-# kernels' AVX-512, AVX2 and baseline clones (core/lanes.h) and a -march=native build must round
-# every operation identically. No errno from sqrt, so the lane loops vectorise; condor never reads
+# kernel's AVX-512, AVX2 and baseline objects (core/sweep_kernel.h) and a -march=native build
+# must round every operation identically. No errno from sqrt, so the lane loops vectorise; condor never reads
 # errno.
 target_compile_options(condor_opt INTERFACE -ffp-contract=off -fno-math-errno)
 if(CONDOR_NATIVE)

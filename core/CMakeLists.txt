@@ -28,3 +28,22 @@ target_compile_features(condor_core PUBLIC cxx_std_20)
 # The sweep kernel's and the relaxer's sqrt never see a negative argument; without errno the
 # compiler may vectorise them (results are unchanged: IEEE sqrt is exact-rounded either way).
 set_source_files_properties(sweep.cpp relaxer.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+# The sweep's lane kernel, one object per instruction set, each compiled with its own -march
+# (core/sweep_kernel.h says why not target clones); sweep.cpp picks one at run time.
+function(condor_sweep_kernel isa entry)
+  set(name condor_sweep_kernel_${isa})
+  add_library(${name} OBJECT sweep_kernel.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE CONDOR_LANES_ISA=${isa} CONDOR_KERNEL_ENTRY=${entry})
+  target_compile_options(${name} PRIVATE ${ARGN})
+  target_compile_features(${name} PRIVATE cxx_std_20)
+  target_link_libraries(${name} PRIVATE condor::warnings condor::opt)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(condor_core PRIVATE $<TARGET_OBJECTS:${name}>)
+endfunction()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  condor_sweep_kernel(avx512 kAvx512 -march=x86-64-v4)
+  condor_sweep_kernel(avx2 kAvx2 -march=x86-64-v3)
+endif()
+condor_sweep_kernel(baseline kBaseline)

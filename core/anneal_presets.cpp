@@ -90,7 +90,9 @@ AnnealPreset make_thorough() {
   p.name = "thorough";
   p.description =
       "reference quality: three slow exponential anneals with different seeds (step "
-      "proposals), each FIRE-relaxed to a tight tolerance, lowest kept";
+      "proposals), each FIRE-relaxed to a tight tolerance, lowest kept; from 20,000 cells on "
+      "these solve the coarsest of the lattices of twice the spacing and each finer level is "
+      "refined by two cool anneals of 500 sweeps and FIRE";
   AnnealRun r;
   r.schedule = {ScheduleKind::exponential, 1500, 1e-5};
   // Step proposals, as `fast`: with the bounded Lorentzian (cap l0/4) the anneal tangled the
@@ -106,6 +108,17 @@ AnnealPreset make_thorough() {
   p.relax = true;
   p.relax_options.max_iterations = 20000;
   p.relax_options.force_tolerance = 1e-7;
+  // From 20,000 cells on, the multilevel start of `fast` with slower anneals: `fast`'s start
+  // found basins 1.7-2.9% below three single-level anneals of 1500 sweeps on the 60k-cell pillar
+  // mold (docs/annealing.md, "Fifth pass"), so a single-level reference was the weaker one. The
+  // coarsest level gets the three slow anneals, each finer level two cool anneals of 500 sweeps
+  // from the interpolated solution (lowest kept), and every level FIRE to the tight tolerance.
+  p.multilevel_min_cells = 20000;
+  AnnealRun refine = r;
+  refine.schedule = {ScheduleKind::exponential, 500, 1e-5};
+  refine.initial_acceptance = 0.3;
+  p.refine_runs = {refine, refine};
+  p.coarsest_runs = {r, r, r};
   return p;
 }
 

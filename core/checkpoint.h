@@ -17,7 +17,9 @@ namespace condor {
 // its fine level starts elsewhere.
 // 4: the sweep kernel draws its proposals by inverse CDF, eight cells at a time, and `thorough`
 // uses step proposals, so a resumed run would not end where the run that wrote it would have.
-inline constexpr std::uint32_t kCheckpointVersion = 4;
+// 5: `thorough` starts from coarser lattices from 20,000 cells on, so its run indices mean other
+// runs (the sweep kernel's results did not change).
+inline constexpr std::uint32_t kCheckpointVersion = 5;
 
 struct AnnealCheckpoint {
   std::uint64_t model_fingerprint = 0;  ///< model_fingerprint() of the model it belongs to

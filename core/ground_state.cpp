@@ -100,6 +100,7 @@ struct Driver {
   CheckpointSink* sink;
   int level;  // 0 = the model asked for; 1, 2, ... = coarse models of twice the spacing each
   AnnealPlan plan;
+  SweepWorkspace sweep_workspace{};  // the packed rows, reused by every sweep of this level
   bool multilevel = uses_multilevel(preset, model);
   // A coarse level that is not coarsened again is the coarsest level.
   const std::vector<AnnealRun>& runs =
@@ -179,7 +180,7 @@ struct Driver {
         std::max<std::uint64_t>(1, std::uint64_t(r.schedule.sweeps) / 50);
     while (ck.stage == 0) {
       const SweepParams p = params_for(r, ck);
-      SweepStats stats = sweep(plan, ck.state, p);
+      SweepStats stats = sweep(plan, ck.state, p, sweep_workspace);
       if (groups > 0) stats += group_sweep(plan, ck.state, p, groups);
       ck.trial_moves += stats.total_trials();
       ++ck.sweep;
@@ -227,6 +228,8 @@ struct Driver {
 
   void finish_run(AnnealCheckpoint& ck) {
     if (preset.relax) {
+      // FIRE keeps packed rows of its own: free the sweep's (64 bytes per cell) meanwhile.
+      sweep_workspace = SweepWorkspace{};
       const State annealed = ck.state;
       try {
         relax(model, plan.slots, ck.state, preset.relax_options, progress);

@@ -1,20 +1,25 @@
 #pragma once
-// Eight independent lanes of double-precision arithmetic for the sweep kernel (core/sweep.cpp),
-// which updates eight cells of one colour at once, one per lane.
+// Independent lanes of double-precision arithmetic for the sweep kernel (core/sweep_kernel.cpp),
+// which updates kWidth cells of one colour at once, one per lane.
 //
-// Written with GCC/Clang vector extensions, so one source compiles to AVX-512 (one register per
-// lane vector), AVX2 (two) or SSE2 (four) in the kernel's target clones. Every lane operation is
-// an IEEE operation on that lane alone and the build disables multiply-add contraction
+// Written with GCC/Clang vector extensions, one native register per lane vector, so one source
+// compiles to AVX-512, AVX2 or SSE2 in the kernel's objects (core/sweep_kernel.h). Every lane
+// operation is an IEEE operation on that lane alone and the build disables multiply-add contraction
 // (-ffp-contract=off, cmake/CondorCompileOptions.cmake), so a lane's result is the same on every
 // instruction set and does not depend on what the other lanes hold. (The per-sweep constants of
 // the sweep kernel use libm's atan, which glibc does not promise to round alike on every CPU.)
 //
-// All functions are always inlined: each clone of the kernel compiles them for its own ISA.
+// All functions are always inlined, and they live in an inline namespace named after the
+// instruction set the including object is compiled for (CONDOR_LANES_ISA, set by the build for
+// each kernel object), so that copies compiled for different instruction sets never merge at link
+// time. This header includes no other condor header for the same reason.
 
 #include <cstdint>
 #include <cstring>
 
-#include "core/rng.h"
+#ifndef CONDOR_LANES_ISA
+#define CONDOR_LANES_ISA generic
+#endif
 
 // Lane vectors are passed by value only between always-inlined functions, so GCC's note that
 // their ABI differs between ISA levels (-Wpsabi) does not apply.
@@ -22,8 +27,20 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace condor::lanes {
+inline namespace CONDOR_LANES_ISA {
 
-inline constexpr int kWidth = 8;
+/// Lanes per vector: one native register of doubles on the instruction set compiled for (8 with
+/// AVX-512, 4 with AVX2, 2 with SSE2). Wider generic vectors would be split into registers, and
+/// GCC then lowers their comparisons lane by lane. No result depends on the width: lanes never
+/// mix.
+#if defined(__AVX512F__)
+#define CONDOR_LANES_WIDTH 8
+#elif defined(__AVX__)
+#define CONDOR_LANES_WIDTH 4
+#else
+#define CONDOR_LANES_WIDTH 2
+#endif
+inline constexpr int kWidth = CONDOR_LANES_WIDTH;
 
 using Doubles = double __attribute__((vector_size(8 * kWidth)));
 using Words = std::uint64_t __attribute__((vector_size(8 * kWidth)));
@@ -32,10 +49,14 @@ using Masks = std::int64_t __attribute__((vector_size(8 * kWidth)));  ///< lane 
 #define CONDOR_LANES_INLINE [[gnu::always_inline]] inline
 
 CONDOR_LANES_INLINE Doubles broadcast(double v) {
-  return Doubles{v, v, v, v, v, v, v, v};
+  Doubles d;  // not Doubles{} + v, which turns -0.0 into +0.0
+  for (int l = 0; l < kWidth; ++l) d[l] = v;
+  return d;
 }
 CONDOR_LANES_INLINE Words broadcast_word(std::uint64_t v) {
-  return Words{v, v, v, v, v, v, v, v};
+  Words w;
+  for (int l = 0; l < kWidth; ++l) w[l] = v;
+  return w;
 }
 CONDOR_LANES_INLINE Doubles load(const double* p) {
   Doubles v;
@@ -45,18 +66,39 @@ CONDOR_LANES_INLINE Doubles load(const double* p) {
 CONDOR_LANES_INLINE void store(double* p, Doubles v) {
   std::memcpy(p, &v, sizeof v);
 }
-CONDOR_LANES_INLINE Doubles select(Masks m, Doubles a, Doubles b) {
-  return m ? a : b;
-}
+// A lane of m is all ones (true) or all zeros, so select is bitwise: (a & m) | (b & ~m). GCC
+// lowers `m ? a : b` of 8-wide vectors lane by lane with a branch per lane where the mask is
+// computed (measured in docs/annealing.md, "Sixth pass"); bitwise operations always stay in
+// vector registers (one vpternlogq on AVX-512).
 CONDOR_LANES_INLINE Words select(Masks m, Words a, Words b) {
-  return m ? a : b;
+  const Words w = Words(m);
+  return (a & w) | (b & ~w);
+}
+CONDOR_LANES_INLINE Doubles select(Masks m, Doubles a, Doubles b) {
+  Words wa, wb;
+  std::memcpy(&wa, &a, sizeof wa);
+  std::memcpy(&wb, &b, sizeof wb);
+  const Words r = select(m, wa, wb);
+  Doubles d;
+  std::memcpy(&d, &r, sizeof d);
+  return d;
+}
+/// v unchanged, but opaque to the optimiser. Read lanes of a vector through it: GCC otherwise
+/// rebuilds the lane it reads from the scalar operations that made the vector, which turns the
+/// vector comparisons behind a mask into scalar ones, one per lane.
+template <class V>
+CONDOR_LANES_INLINE V opaque(V v) {
+  asm("" : "+m"(v));
+  return v;
 }
 CONDOR_LANES_INLINE bool any(Masks m) {
+  m = opaque(m);
   std::int64_t r = 0;
   for (int l = 0; l < kWidth; ++l) r |= m[l];
   return r != 0;
 }
 CONDOR_LANES_INLINE int count(Masks m) {
+  m = opaque(m);
   int n = 0;
   for (int l = 0; l < kWidth; ++l) n += m[l] != 0;
   return n;
@@ -72,17 +114,27 @@ CONDOR_LANES_INLINE Words as_words(Doubles d) {
   return w;
 }
 
-/// Eight SplitMix64 streams (core/rng.h), one per lane. next(m) advances only the lanes of m,
+/// SplitMix64's increment and output function, as in core/rng.h (Rng::kGamma, mix64; a test
+/// checks that they agree).
+inline constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
+CONDOR_LANES_INLINE Words mix64(Words z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// kWidth SplitMix64 streams (core/rng.h), one per lane. next(m) advances only the lanes of m,
 /// so each lane draws exactly the sequence a scalar Rng with the same state would.
 struct Rngs {
   Words state;
 
+  /// Lane l <- the state of Rng(seed, stream[l]).
+  CONDOR_LANES_INLINE void seed(std::uint64_t seed, Words stream) {
+    state = mix64(broadcast_word(seed) ^ mix64(stream + kGamma)) ^ mix64(stream);
+  }
   CONDOR_LANES_INLINE Words next(Masks m) {
-    state += select(m, broadcast_word(Rng::kGamma), broadcast_word(0));
-    Words z = state;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
+    state += select(m, broadcast_word(kGamma), broadcast_word(0));
+    return mix64(state);
   }
   /// Uniform in [0, 1) with 53 bits: Rng::uniform.
   CONDOR_LANES_INLINE Doubles uniform(Masks m) { return to_unit53(next(m)); }
@@ -171,6 +223,7 @@ CONDOR_LANES_INLINE Doubles tan_pi(Doubles v) {
 
 #undef CONDOR_LANES_INLINE
 
+}  // namespace CONDOR_LANES_ISA
 }  // namespace condor::lanes
 
 #pragma GCC diagnostic pop

@@ -10,6 +10,7 @@
 
 #include "core/energy.h"
 #include "core/error.h"
+#include "core/sweep.h"
 
 namespace condor {
 namespace {
@@ -28,103 +29,13 @@ constexpr double kDtMax = 0.3;
 // Fixed chunks, summed in order: reductions do not depend on the thread count.
 constexpr Index kChunk = 4096;
 
-constexpr double kTinyLength = 1e-300;  // µm: makes 1/|l| branch-free, exact for |l| > 1e-284
-
-}  // namespace
-
-namespace {
-
-// The gradient of the cells [lo, hi) on their slot rows, cloned for AVX2 and baseline x86-64 like
-// the sweep kernel (core/sweep.cpp, visit_cells): neither clone contracts multiply-adds, so both
-// round identically. Per cell: its springs in slot order, then sums in slot order, so the result
-// does not depend on how cells are split between threads.
-#if defined(__x86_64__) && !defined(__AVX2__)
-[[gnu::target_clones("avx2", "default")]]
-#endif
-void gradient_of_cells(const SlotTable& T, const double* P, const double* S, Index lo, Index hi,
-                       double* grad_x, double* grad_s) {
-  constexpr int kN = kSlotsPadded;
-  alignas(64) double x[kN], y[kN], z[kN], sx[kN], sy[kN], sz[kN];
-  alignas(64) double k[kN], l0[kN], d[kN];
-  alignas(64) double ex[kN], ey[kN], ez[kN], wx[kN], wy[kN], wz[kN];
-  const double full_k[3] = {2.0 * T.half_k[0], 2.0 * T.half_k[1], 0.0};
-  for (Index c = lo; c != hi; ++c) {
-    const std::size_t base = std::size_t(c) * kN;
-    const Index* neighbour = T.neighbour.data() + base;
-    const std::uint8_t* kind = T.kind.data() + base;
-    for (int q = 0; q < kN; ++q) {
-      const auto j = std::size_t(neighbour[q]);
-      const int kq = kind[q];
-      x[q] = P[3 * j];
-      y[q] = P[3 * j + 1];
-      z[q] = P[3 * j + 2];
-      sx[q] = S[3 * j];
-      sy[q] = S[3 * j + 1];
-      sz[q] = S[3 * j + 2];
-      k[q] = full_k[kq];
-      l0[q] = T.rest_length[kq];
-      d[q] = kq == kSlotEmpty ? 0.0 : T.uniform_delta;
-    }
-    if (!T.uniform()) {
-      for (int q = 0; q < kN; ++q) d[q] = T.delta[base + std::size_t(q)];
-    }
-    const double* xc = P + 3 * std::size_t(c);
-    const double* sc = S + 3 * std::size_t(c);
-    const double px = xc[0], py = xc[1], pz = xc[2], qx = sc[0], qy = sc[1], qz = sc[2];
-    for (int q = 0; q < kN; ++q) {
-      const double lx = x[q] - px, ly = y[q] - py, lz = z[q] - pz;
-      const double len = std::sqrt(lx * lx + ly * ly + lz * lz);
-      const double inv = 1.0 / (len + kTinyLength);
-      const double ux = lx * inv, uy = ly * inv, uz = lz * inv;  // l^
-      const double ci = ux * qx + uy * qy + uz * qz;
-      const double cj = ux * sx[q] + uy * sy[q] + uz * sz[q];
-      const double res = len - l0[q] * (1.0 - 0.5 * d[q] * (2.0 - ci * ci - cj * cj));
-      const double kr = k[q] * res;
-      const double a = l0[q] * d[q];
-      const double b = a * inv;
-      // dE/dx_j = -dE/dx_i = k r (l^ - l0 Delta / |l| (c_i (s_i - c_i l^) + c_j (s_j - c_j l^)))
-      ex[q] = kr * (ux - b * (ci * (qx - ci * ux) + cj * (sx[q] - cj * ux)));
-      ey[q] = kr * (uy - b * (ci * (qy - ci * uy) + cj * (sy[q] - cj * uy)));
-      ez[q] = kr * (uz - b * (ci * (qz - ci * uz) + cj * (sz[q] - cj * uz)));
-      // dE/ds_i = -k r l0 Delta c_i l^
-      const double w = kr * a * ci;
-      wx[q] = w * ux;
-      wy[q] = w * uy;
-      wz[q] = w * uz;
-    }
-    double gx = 0, gy = 0, gz = 0, hx = 0, hy = 0, hz = 0;
-    for (int q = 0; q < kN; ++q) {  // slot order: independent of the thread count
-      gx -= ex[q];
-      gy -= ey[q];
-      gz -= ez[q];
-      hx -= wx[q];
-      hy -= wy[q];
-      hz -= wz[q];
-    }
-    const double t = hx * qx + hy * qy + hz * qz;  // tangent to the sphere at s_i
-    double* gxc = grad_x + 3 * std::size_t(c);
-    double* gsc = grad_s + 3 * std::size_t(c);
-    gxc[0] = gx;
-    gxc[1] = gy;
-    gxc[2] = gz;
-    gsc[0] = hx - t * qx;
-    gsc[1] = hy - t * qy;
-    gsc[2] = hz - t * qz;
-  }
-}
 
 }  // namespace
 
 void fast_energy_gradient(const SlotTable& slots, const State& state, Points& grad_x,
                           Points& grad_s) {
-  const auto n = static_cast<Index>(slots.neighbour.size() / kSlotsPadded);
-  grad_x.resize(n, 3);
-  grad_s.resize(n, 3);
-  const double* P = state.positions.data();
-  const double* S = state.orientations.data();
-  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 512), [&](const tbb::blocked_range<Index>& r) {
-    gradient_of_cells(slots, P, S, r.begin(), r.end(), grad_x.data(), grad_s.data());
-  });
+  SweepWorkspace workspace;
+  kernel_energy_gradient(slots, state, workspace, grad_x, grad_s);
 }
 
 void fast_energy_gradient(const Model& model, const State& state, Points& grad_x, Points& grad_s) {
@@ -175,6 +86,7 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
                        " cells, the lattice " + std::to_string(L.cells()));
   }
   Points gx(n, 3), gs(n, 3);                                // dE/dx, dE/ds (tangent)
+  SweepWorkspace workspace;  // the gradient kernel's packed rows, reused by every step
   Points vx = Points::Zero(n, 3), vu = Points::Zero(n, 3);  // velocities of x and u = l0 s
   const Index chunks = (n + kChunk - 1) / kChunk;
   std::vector<Sums> partial(static_cast<std::size_t>(chunks));
@@ -194,7 +106,7 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
 
   for (int it = 0; it < options.max_iterations; ++it) {
     if (progress.cancelled()) throw Cancelled("relaxation cancelled");
-    fast_energy_gradient(slots, state, gx, gs);
+    kernel_energy_gradient(slots, state, workspace, gx, gs);
     // Forces F = -grad: on x for movable cells, on u = l0 s (dE/du = dE/ds / l0).
     for_chunks([&](Index ch, Index lo, Index hi) {
       Sums s;

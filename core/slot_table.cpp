@@ -25,11 +25,13 @@ SlotTable make_slot_table(const Lattice& L) {
   t.rest_length[kSlotEmpty] = L.rest_length(SpringKind::nearest);
   t.neighbour.resize(n * kSlotsPadded);
   t.kind.resize(n * kSlotsPadded);
+  t.kind_bits.resize(n);
   if (!uniform) t.delta.resize(n * kSlotsPadded);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t c) {
     const std::size_t in = c * kMaxNeighbours, out = c * kSlotsPadded;
     const int count = L.neighbour_count[c];
     CONDOR_CHECK(count <= kMaxNeighbours);
+    std::uint64_t bits = 0;
     for (int q = 0; q < kSlotsPadded; ++q) {
       const std::size_t o = out + std::size_t(q);
       if (q < count) {
@@ -37,12 +39,14 @@ SlotTable make_slot_table(const Lattice& L) {
         t.neighbour[o] = L.neighbour[in + std::size_t(q)];
         t.kind[o] = static_cast<std::uint8_t>(L.kind[sp]);
         if (!uniform) t.delta[o] = L.delta[sp];
+        bits |= std::uint64_t{1} << (t.kind[o] == kSlotNearest ? q : 32 + q);
       } else {
         t.neighbour[o] = Index(c);
         t.kind[o] = kSlotEmpty;
         if (!uniform) t.delta[o] = 0.0;
       }
     }
+    t.kind_bits[c] = bits;
   });
   return t;
 }

@@ -1,40 +1,30 @@
 #include "core/sweep.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <cstring>
+#include <cstdlib>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "core/error.h"
-#include "core/lanes.h"
 #include "core/rng.h"
-
-// Lane vectors pass by value only between always-inlined functions (core/lanes.h), so GCC's
-// note that their ABI differs between ISA levels does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
+#include "core/sweep_kernel.h"
 
 namespace condor {
 namespace {
 
+namespace kernel = sweep_kernel;
+static_assert(std::is_same_v<Index, kernel::CellIndex>);
+static_assert(kernel::kSlotStride == kSlotsPadded && kernel::kSlots == kMaxNeighbours);
+static_assert(kSlotNearest == 0 && kSlotNextNearest == 1 && kSlotEmpty == 2);
 constexpr int kSlots = kMaxNeighbours;  // stride of the lattice's neighbour table
-// The lane kernel vectorises across cells, not slots, so it loops over the kMaxNeighbours slots a
-// cell can fill; slots 18 and 19 are always padding (an exact 0 in every sum).
-constexpr int kLaneSlots = kMaxNeighbours;
-static_assert(kLaneSlots % 2 == 0 && kLaneSlots <= kSlotsPadded);
-constexpr double kTinyLength = 1e-300;  // µm; far below any length a state can have
-using lanes::Doubles;
-using lanes::kWidth;
-using lanes::load;
-using lanes::Masks;
-using lanes::Rngs;
-using lanes::store;
-using lanes::Words;
-#define CONDOR_SWEEP_INLINE [[gnu::always_inline]] inline
 // Salts that separate the random streams of the sweep kernel, group moves and samples.
 constexpr std::uint64_t kGroupSalt = 0x67726f75702d6d76ULL;
 constexpr std::uint64_t kSampleSalt = 0x73616d706c652d64ULL;
@@ -97,161 +87,36 @@ Constants constants_of(const Lattice& L) {
           L.rest_length(SpringKind::nearest), L.rest_length(SpringKind::next_nearest)};
 }
 
-// The springs of kWidth cells, one cell per lane, gathered once per visit so that their trials
-// run on contiguous data: [slot][lane]. Empty slots have k = 0 and contribute exactly 0.
-struct LaneNeighbourhood {
-  alignas(64) double x[kLaneSlots][kWidth], y[kLaneSlots][kWidth], z[kLaneSlots][kWidth];
-  alignas(64) double sx[kLaneSlots][kWidth], sy[kLaneSlots][kWidth], sz[kLaneSlots][kWidth];
-  alignas(64) double l0[kLaneSlots][kWidth];
-  alignas(64) double half_k[kLaneSlots][kWidth];      // kappa_ij / 2
-  alignas(64) double half_l0d[kLaneSlots][kWidth];    // l0_ij Delta_ij / 2
-  alignas(64) std::int64_t kind[kLaneSlots][kWidth];  // kSlotNearest, ...
-};
+constexpr int kRow = kernel::kRowDoubles;
 
-// What does not depend on a cell's own orientation, for its current position. With
-// l^ = l / |l| and c = l^ . s, spring_energy's residual is
-//   r = |l| - l_u = (|l| - l0 + l0 Delta/2 (2 - c_j^2)) - (l0 Delta / 2) c_i^2 = a - b c_i^2,
-// so an orientation-only trial costs a dot product per spring and no sqrt.
-struct LaneCache {
-  alignas(64) double hx[kLaneSlots][kWidth], hy[kLaneSlots][kWidth], hz[kLaneSlots][kWidth];  // l^
-  alignas(64) double a[kLaneSlots][kWidth];
-};
-
-struct LanePoints {
-  Doubles x, y, z;
-};
-
-CONDOR_SWEEP_INLINE LanePoints select(Masks m, const LanePoints& a, const LanePoints& b) {
-  return {lanes::select(m, a.x, b.x), lanes::select(m, a.y, b.y), lanes::select(m, a.z, b.z)};
+// The state's packed rows (SweepWorkspace) in w's storage, 64-byte aligned so that a row is one
+// cache line; filled in parallel (a memory-bound copy, ~2% of a sweep at 60k cells).
+double* packed_rows(const State& state, SweepWorkspace& w) {
+  const std::size_t n = std::size_t(state.positions.rows());
+  constexpr std::size_t kAlign = 64 / sizeof(double);
+  w.storage.resize(n * kRow + kAlign);
+  const auto misalign =
+      (reinterpret_cast<std::uintptr_t>(w.storage.data()) / sizeof(double)) % kAlign;
+  double* rows = w.storage.data() + (kAlign - misalign) % kAlign;
+  const double* P = state.positions.data();
+  const double* S = state.orientations.data();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+                        double* row = rows + kRow * c;
+                        for (int a = 0; a < 3; ++a) {
+                          row[a] = P[3 * c + std::size_t(a)];
+                          row[3 + a] = S[3 * c + std::size_t(a)];
+                        }
+                        row[6] = row[7] = 0.0;
+                      }
+                    });
+  return rows;
 }
 
-// Lane l of p <- the point (x, y, z) at v.
-CONDOR_SWEEP_INLINE void set_lane(LanePoints& p, int l, const double* v) {
-  p.x[l] = v[0];
-  p.y[l] = v[1];
-  p.z[l] = v[2];
-}
-
-// Lane l of x and s <- cell c's position and orientation.
-CONDOR_SWEEP_INLINE void load_cell(const State& st, Index c, int l, LanePoints& x, LanePoints& s) {
-  set_lane(x, l, st.positions.data() + 3 * std::size_t(c));
-  set_lane(s, l, st.orientations.data() + 3 * std::size_t(c));
-}
-
-// Lane l <- cell c's neighbourhood: positions and orientations of its neighbours, and its slot
-// kinds (finish_gather turns them into the per-slot constants).
-CONDOR_SWEEP_INLINE void gather(const SlotTable& T, const State& st, Index c, int l,
-                                LaneNeighbourhood& nb) {
-  const std::size_t base = std::size_t(c) * kSlotsPadded;
-  const Index* neighbour = T.neighbour.data() + base;
-  const std::uint8_t* kind = T.kind.data() + base;
-  const double* P = st.positions.data();
-  const double* S = st.orientations.data();
-  for (int n = 0; n < kLaneSlots; ++n) {
-    const auto j = std::size_t(neighbour[n]);
-    nb.x[n][l] = P[3 * j];
-    nb.y[n][l] = P[3 * j + 1];
-    nb.z[n][l] = P[3 * j + 2];
-    nb.sx[n][l] = S[3 * j];
-    nb.sy[n][l] = S[3 * j + 1];
-    nb.sz[n][l] = S[3 * j + 2];
-    nb.kind[n][l] = kind[n];
-  }
-  if (!T.uniform()) {
-    const double* delta = T.delta.data() + base;
-    for (int n = 0; n < kLaneSlots; ++n) nb.half_l0d[n][l] = delta[n];  // finish_gather scales
-  }
-}
-
-// v[kind] per lane, for a per-kind constant of the slot table.
-CONDOR_SWEEP_INLINE Doubles by_kind(Masks nearest, Masks next_nearest, const double* v) {
-  return lanes::select(nearest, lanes::broadcast(v[kSlotNearest]),
-                       lanes::select(next_nearest, lanes::broadcast(v[kSlotNextNearest]),
-                                     lanes::broadcast(v[kSlotEmpty])));
-}
-
-// The per-slot constants of all lanes from their kinds, a vector at a time.
-CONDOR_SWEEP_INLINE void finish_gather(const SlotTable& T, LaneNeighbourhood& nb) {
-  using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
-  for (int n = 0; n < kLaneSlots; ++n) {
-    Signed kind;
-    std::memcpy(&kind, nb.kind[n], sizeof kind);
-    const Masks nearest = kind == kSlotNearest, next_nearest = kind == kSlotNextNearest;
-    const Doubles l0 = by_kind(nearest, next_nearest, T.rest_length);
-    store(nb.l0[n], l0);
-    store(nb.half_k[n], by_kind(nearest, next_nearest, T.half_k));
-    store(nb.half_l0d[n], T.uniform() ? by_kind(nearest, next_nearest, T.half_l0_delta)
-                                      : 0.5 * l0 * load(nb.half_l0d[n]));
-  }
-}
-
-CONDOR_SWEEP_INLINE Doubles lane_sqrt(Doubles v) {
-  Doubles r;
-  for (int l = 0; l < kWidth; ++l) r[l] = __builtin_sqrt(v[l]);
-  return r;
-}
-
-// Local energies from the cache for orientations q: the penalties `start` plus the springs, in
-// slot order (two partial sums, even and odd slots, for a shorter dependency chain). Equal to
-// cell_energy_at (core/energy.h) to rounding (~1e-16 relative per spring).
-CONDOR_SWEEP_INLINE Doubles energy_from_cache(const LaneNeighbourhood& __restrict nb,
-                                              const LaneCache& __restrict sc, const LanePoints& q,
-                                              Doubles start) {
-  Doubles even = lanes::broadcast(0.0), odd = even;
-  for (int n = 0; n < kLaneSlots; n += 2) {
-    const Doubles c0 = load(sc.hx[n]) * q.x + load(sc.hy[n]) * q.y + load(sc.hz[n]) * q.z;
-    const Doubles c1 =
-        load(sc.hx[n + 1]) * q.x + load(sc.hy[n + 1]) * q.y + load(sc.hz[n + 1]) * q.z;
-    const Doubles r0 = load(sc.a[n]) - load(nb.half_l0d[n]) * (c0 * c0);
-    const Doubles r1 = load(sc.a[n + 1]) - load(nb.half_l0d[n + 1]) * (c1 * c1);
-    even += load(nb.half_k[n]) * (r0 * r0);
-    odd += load(nb.half_k[n + 1]) * (r1 * r1);
-  }
-  return start + (even + odd);
-}
-
-CONDOR_SWEEP_INLINE void fill_cache(const LaneNeighbourhood& __restrict nb, const LanePoints& x,
-                                    LaneCache& __restrict sc) {
-  for (int n = 0; n < kLaneSlots; ++n) {
-    const Doubles lx = load(nb.x[n]) - x.x, ly = load(nb.y[n]) - x.y, lz = load(nb.z[n]) - x.z;
-    const Doubles len = lane_sqrt(lx * lx + ly * ly + lz * lz);
-    // Branch-free 1/|l|: for any |l| above 1e-284 µm adding 1e-300 is exact, and at |l| = 0,
-    // l = 0 gives c_i = c_j = 0 as in spring_energy.
-    const Doubles inv = 1.0 / (len + kTinyLength);
-    const Doubles hx = lx * inv, hy = ly * inv, hz = lz * inv;
-    const Doubles cj = hx * load(nb.sx[n]) + hy * load(nb.sy[n]) + hz * load(nb.sz[n]);
-    store(sc.hx[n], hx);
-    store(sc.hy[n], hy);
-    store(sc.hz[n], hz);
-    store(sc.a[n], (len - load(nb.l0[n])) + load(nb.half_l0d[n]) * (2.0 - cj * cj));
-  }
-}
-
-// cur[slot] <- m ? trial[slot] : cur[slot], after the lanes of m took their trial position.
-CONDOR_SWEEP_INLINE void keep_trial_cache(Masks m, const LaneCache& __restrict trial,
-                                          LaneCache& __restrict cur) {
-  for (int n = 0; n < kLaneSlots; ++n) {
-    store(cur.hx[n], lanes::select(m, load(trial.hx[n]), load(cur.hx[n])));
-    store(cur.hy[n], lanes::select(m, load(trial.hy[n]), load(cur.hy[n])));
-    store(cur.hz[n], lanes::select(m, load(trial.hz[n]), load(cur.hz[n])));
-    store(cur.a[n], lanes::select(m, load(trial.a[n]), load(cur.a[n])));
-  }
-}
-
-// The proposals of core/sweep.h, eight lanes at a time, each lane from its own stream. They are
-// drawn by inverse CDF rather than by rejection, so no lane waits for another: a position
-// component is r tan(pi (u - 1/2)) (Cauchy) or r (u - 1/2) (step), truncated to |d| <= cap by
-// drawing u from the matching sub-interval (the same distribution as redrawing beyond the cap).
-
-// Lane ranges for the three scales {r, r/10, r/100} (or r alone).
-struct ScaledRanges {
-  double range[3];
-  double cauchy_fraction[3];  // (2 / pi) atan(cap / range): the part of (0, 1) that maps inside
-  double step_half[3];        // min(cap, range / 2): the half-width of the truncated step
-};
-
-ScaledRanges scaled_ranges(double range, double cap) {
-  ScaledRanges s{};
+// Lane ranges for the three scales {r, r/10, r/100} (or r alone) of one move kind.
+kernel::ScaledRanges scaled_ranges(double range, double cap) {
+  kernel::ScaledRanges s{};
   const double scale[3] = {1.0, 0.1, 0.01};
   for (int k = 0; k < 3; ++k) {
     s.range[k] = scale[k] * range;
@@ -262,229 +127,92 @@ ScaledRanges scaled_ranges(double range, double cap) {
   return s;
 }
 
-// A lane's scale index 0, 1, 2 (equally likely, from the high 32 bits of a draw), as masks.
-struct LaneScales {
-  Masks first, second;  // index 0, index 1; neither: index 2
-  CONDOR_SWEEP_INLINE Doubles pick(const double v[3]) const {
-    return lanes::select(first, lanes::broadcast(v[0]),
-                         lanes::select(second, lanes::broadcast(v[1]), lanes::broadcast(v[2])));
-  }
-};
-
-CONDOR_SWEEP_INLINE LaneScales scales_of(Words draw, bool three_scales) {
-  if (!three_scales) return {Masks(lanes::broadcast(0.0) == 0.0), Masks{}};
-  const Words k = ((draw >> 32) * 3) >> 32;
-  return {Masks(k == 0), Masks(k == 1)};
-}
-
-// One position component from a uniform u in (0, 1), for the lanes' scales.
-CONDOR_SWEEP_INLINE Doubles position_component(Doubles u, Proposal p, const ScaledRanges& r,
-                                               const LaneScales& k, double cap) {
-  const Doubles v = u - 0.5;  // exact, in (-1/2, 1/2)
-  if (p == Proposal::step) return 2.0 * k.pick(r.step_half) * v;
-  const Doubles d = k.pick(r.range) * lanes::tan_pi(v * k.pick(r.cauchy_fraction));
-  if (!(cap > 0.0)) return d;
-  // tan's rounding could step a hair past the cap; the clamp keeps d odd in v.
-  const Doubles c = lanes::broadcast(cap);
-  return lanes::select(d > c, c, lanes::select(d < -c, -c, d));
-}
-
-// The angular variate a of an orientation move from a uniform u in (0, 1).
-CONDOR_SWEEP_INLINE Doubles angular_step(Doubles u, Proposal p, const ScaledRanges& r,
-                                         const LaneScales& k) {
-  const Doubles v = u - 0.5;
-  if (p == Proposal::step) return k.pick(r.range) * v;
-  return k.pick(r.range) * lanes::tan_pi(v);
-}
-
-// A direction uniform on the unit sphere (Marsaglia 1972: (u, v) uniform in the unit disc,
-// S = u^2 + v^2, w = (2u sqrt(1 - S), 2v sqrt(1 - S), 1 - 2S)), two candidates per round, so
-// that a lane repeats with probability (1 - pi/4)^2 = 4.6%.
-CONDOR_SWEEP_INLINE LanePoints unit_direction(Rngs& rng, Masks m) {
-  LanePoints w{lanes::broadcast(0.0), lanes::broadcast(0.0), lanes::broadcast(1.0)};
-  Masks need = m;
-  while (lanes::any(need)) {
-    Doubles u1, v1, u2, v2;
-    lanes::split_uniforms(rng.next(need), u1, v1);
-    lanes::split_uniforms(rng.next(need), u2, v2);
-    u1 = 2.0 * u1 - 1.0, v1 = 2.0 * v1 - 1.0, u2 = 2.0 * u2 - 1.0, v2 = 2.0 * v2 - 1.0;
-    const Doubles s1 = u1 * u1 + v1 * v1, s2 = u2 * u2 + v2 * v2;
-    const Masks ok1 = s1 < 1.0, ok2 = s2 < 1.0;
-    const Doubles u = lanes::select(ok1, u1, u2), v = lanes::select(ok1, v1, v2);
-    const Doubles sq = lanes::select(ok1, s1, s2);
-    const Doubles f = 2.0 * lane_sqrt(lanes::select(ok1 | ok2, 1.0 - sq, lanes::broadcast(0.0)));
-    const Masks done = need & (ok1 | ok2);
-    w = select(done, LanePoints{f * u, f * v, 1.0 - 2.0 * sq}, w);
-    need &= ~done;
-  }
-  return w;
-}
-
-// s' = normalise(s + a w), w uniform on the unit sphere: both angles of the paper's update at
-// once, in a frame that has no pole, and symmetric (the density of s' depends only on its angle
-// to s). Large Cauchy steps make s' a uniformly random direction.
-CONDOR_SWEEP_INLINE LanePoints turned(const LanePoints& s, Doubles a, const LanePoints& w) {
-  const LanePoints t{s.x + a * w.x, s.y + a * w.y, s.z + a * w.z};
-  const Doubles norm = lane_sqrt(t.x * t.x + t.y * t.y + t.z * t.z);
-  return select(norm > 0.0, LanePoints{t.x / norm, t.y / norm, t.z / norm}, s);
-}
-
-struct Kernel {
-  const Lattice& L;
-  const SlotTable& T;
-  const WorkingAreaMask& mask;
-  double penalty;
-  const SweepParams& p;
-  ScaledRanges position = scaled_ranges(p.position_range, p.max_position_step);
-  ScaledRanges orientation = scaled_ranges(p.orientation_range, 0.0);
-
-  // x + d for the lanes of m: the lanes' scales and d_x from one draw, d_y and d_z from another.
-  CONDOR_SWEEP_INLINE LanePoints trial_position(Rngs& rng, Masks m, const LanePoints& x,
-                                                LaneScales& k) const {
-    const Words first = rng.next(m), second = rng.next(m);
-    k = scales_of(first, p.three_scales);
-    Doubles unused, ux, uy, uz;
-    lanes::split_uniforms(first, unused, ux);
-    lanes::split_uniforms(second, uy, uz);
-    const double cap = p.max_position_step;
-    return {x.x + position_component(ux, p.proposal, position, k, cap),
-            x.y + position_component(uy, p.proposal, position, k, cap),
-            x.z + position_component(uz, p.proposal, position, k, cap)};
-  }
-
-  // s turned by an angular step of the lanes' scales k, drawn from the uniform u.
-  CONDOR_SWEEP_INLINE LanePoints trial_orientation(Rngs& rng, Masks m, const LanePoints& s,
-                                                   Doubles u, const LaneScales& k) const {
-    const Doubles a = angular_step(u, p.proposal, orientation, k);
-    return turned(s, a, unit_direction(rng, m));
-  }
-
-  // The penalty of the lanes of m (0 in the others): WorkingAreaMask::inside, with the voxel
-  // index computed for all lanes at once.
-  CONDOR_SWEEP_INLINE Doubles pen(const LanePoints& x, Masks m) const {
-    Doubles out = lanes::broadcast(0.0);
-    if (mask.is_everywhere()) return out;
-    using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
-    const Vec3& o = mask.origin();
-    const double inv = mask.inv_voxel();
-    const Doubles fx = (x.x - o.x()) * inv, fy = (x.y - o.y()) * inv, fz = (x.z - o.z()) * inv;
-    // As in inside(): NaN compares false and lands off the grid.
-    const Masks on = m & (fx >= 0.0) & (fy >= 0.0) & (fz >= 0.0) & (fx < double(mask.dims(0))) &
-                     (fy < double(mask.dims(1))) & (fz < double(mask.dims(2)));
-    const Doubles zero = lanes::broadcast(0.0);
-    const Signed i = __builtin_convertvector(lanes::select(on, fx, zero), Signed);
-    const Signed j = __builtin_convertvector(lanes::select(on, fy, zero), Signed);
-    const Signed k = __builtin_convertvector(lanes::select(on, fz, zero), Signed);
-    const Signed bit = (k * std::int64_t(mask.dims(1)) + j) * std::int64_t(mask.dims(0)) + i;
-    for (int l = 0; l < kWidth; ++l) {
-      if (m[l]) out[l] = on[l] && mask.voxel_inside(std::uint64_t(bit[l])) ? 0.0 : penalty;
-    }
-    return out;
-  }
-
-  // Metropolis for the lanes of m: draws u only for a lane whose energy rises (as the scalar
-  // rule), accepts when dE <= 0 or u < exp(-dE / eta). A NaN dE is rejected.
-  CONDOR_SWEEP_INLINE Masks accept(Rngs& rng, Masks m, Doubles e_new, Doubles e) const {
-    const Doubles de = e_new - e;
-    const Masks rises = m & (de > 0.0);
-    const Doubles u = rng.uniform(rises);
-    const Doubles boltzmann = lanes::exp_nonpositive(-de / p.eta);
-    return m & ((de <= 0.0) | (rises & (u < boltzmann)));
-  }
-
-  // Visit up to kWidth cells of one colour at once, one per lane, each with its trials in the
-  // fixed order position, orientation, both. The cells share no spring, so each lane's result
-  // is that of a visit of its cell alone; lanes from `count` on are idle.
-  CONDOR_SWEEP_INLINE void visit(State& st, const Index* cells, int count,
-                                 SweepStats& stats) const {
-    LaneNeighbourhood nb;
-    LaneCache cur, trial;
-    LanePoints x, s;
-    Rngs rng;
-    Masks movable{}, all{};
-    for (int l = 0; l < kWidth; ++l) {
-      const Index c = cells[l < count ? l : 0];  // an idle lane repeats lane 0, never written
-      gather(T, st, c, l, nb);
-      load_cell(st, c, l, x, s);
-      rng.state[l] = Rng(p.seed, stream_id(p.sweep, std::uint64_t(c))).state();
-      all[l] = l < count ? -1 : 0;
-      movable[l] = all[l] & (L.fixed[std::size_t(c)] != 0 ? 0 : -1);
-    }
-    const Masks fixed = all & ~movable;
-    finish_gather(T, nb);
-    fill_cache(nb, x, cur);
-    Doubles pen_x = pen(x, all);
-    Doubles e = energy_from_cache(nb, cur, s, pen_x);
-
-    // A position trial of the movable lanes, with `turn` also an orientation change (a "both"
-    // trial): one scale for both changes.
-    const auto position_trial = [&](bool turn, int kind) __attribute__((always_inline)) {
-      LaneScales k;
-      const LanePoints x_new = trial_position(rng, movable, x, k);
-      LanePoints s_new = s;
-      if (turn) {
-        Doubles unused, u;
-        lanes::split_uniforms(rng.next(movable), unused, u);
-        s_new = trial_orientation(rng, movable, s, u, k);
-      }
-      const Doubles pen_new = pen(x_new, movable);
-      fill_cache(nb, x_new, trial);
-      const Doubles e_new = energy_from_cache(nb, trial, s_new, pen_new);
-      const Masks ok = accept(rng, movable, e_new, e);
-      stats.trials[std::size_t(kind)] += std::uint64_t(lanes::count(movable));
-      stats.accepted[std::size_t(kind)] += std::uint64_t(lanes::count(ok));
-      x = select(ok, x_new, x);
-      s = select(ok, s_new, s);
-      pen_x = lanes::select(ok, pen_new, pen_x);
-      e = lanes::select(ok, e_new, e);
-      keep_trial_cache(ok, trial, cur);
-    };
-    for (int t = 0; t < p.trials[0] && lanes::any(movable); ++t)
-      position_trial(false, kMovePosition);
-    // Orientation trials: a movable cell's own, and a fixed cell's instead of its both trials.
-    for (int t = 0; t < p.trials[1] + p.trials[2]; ++t) {
-      const Masks m = t < p.trials[1] ? all : fixed;
-      if (!lanes::any(m)) break;
-      const Words draw = rng.next(m);
-      const LaneScales k = scales_of(draw, p.three_scales);
-      Doubles unused, u;
-      lanes::split_uniforms(draw, unused, u);
-      const LanePoints s_new = trial_orientation(rng, m, s, u, k);
-      const Doubles e_new = energy_from_cache(nb, cur, s_new, pen_x);
-      const Masks ok = accept(rng, m, e_new, e);
-      stats.trials[kMoveOrientation] += std::uint64_t(lanes::count(m));
-      stats.accepted[kMoveOrientation] += std::uint64_t(lanes::count(ok));
-      s = select(ok, s_new, s);
-      e = lanes::select(ok, e_new, e);
-    }
-    for (int t = 0; t < p.trials[2] && lanes::any(movable); ++t) position_trial(true, kMoveBoth);
-    for (int l = 0; l < count; ++l) {
-      const std::size_t i = 3 * std::size_t(cells[l]);
-      st.positions.data()[i] = x.x[l];
-      st.positions.data()[i + 1] = x.y[l];
-      st.positions.data()[i + 2] = x.z[l];
-      st.orientations.data()[i] = s.x[l];
-      st.orientations.data()[i + 1] = s.y[l];
-      st.orientations.data()[i + 2] = s.z[l];
-    }
-  }
-};
-
-// The kernel for a run of cells, eight at a time (Kernel::visit), cloned for AVX-512 (one
-// register per lane vector), AVX2 (two) and baseline x86-64 (SSE2, four), the clone picked once at
-// load time from the CPU (GCC/Clang function multiversioning), so a portable build still uses the
-// widest vectors the machine has. The build disables multiply-add contraction and lane code never
-// mixes lanes or reorders a sum, so all clones round every operation identically: results are
-// bit-identical across instruction sets, as far as libm (atan of the per-sweep constants, exp of
-// group moves) rounds alike on the machines compared (core/lanes.h).
-#if defined(__x86_64__) && !defined(__AVX2__)
-[[gnu::target_clones("arch=x86-64-v4", "avx2", "default")]]
+// The kernels this CPU can run, widest first.
+std::vector<const kernel::Entry*> runnable_kernels() {
+  std::vector<const kernel::Entry*> out;
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+#if defined(__clang__)
+  // Clang 14 knows no level names: the features of the levels the compiler emits (every CPU
+  // with AVX2, FMA and BMI2 also has the level's LZCNT, MOVBE and F16C).
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                  __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
+  const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                  __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                  __builtin_cpu_supports("avx512vl");
+#else
+  const bool v3 = __builtin_cpu_supports("x86-64-v3");
+  const bool v4 = __builtin_cpu_supports("x86-64-v4");
 #endif
-void visit_cells(const Kernel& kernel, State& st, const Index* cells, std::size_t count,
-                 SweepStats& stats) {
-  for (std::size_t i = 0; i < count; i += kWidth) {
-    kernel.visit(st, cells + i, int(std::min<std::size_t>(kWidth, count - i)), stats);
+  if (v4) out.push_back(&kernel::kAvx512);
+  if (v3) out.push_back(&kernel::kAvx2);
+#endif
+  out.push_back(&kernel::kBaseline);
+  return out;
+}
+
+const kernel::Entry* kernel_named(const std::string& isa) {
+  for (const kernel::Entry* e : runnable_kernels()) {
+    if (isa == e->isa) return e;
   }
+  std::string names;
+  for (const kernel::Entry* e : runnable_kernels())
+    names += std::string(names.empty() ? "" : ", ") + e->isa;
+  throw InvalidInput("sweep kernel '" + isa + "' cannot run on this CPU (it can run: " + names +
+                     ")");
+}
+
+// The kernel in use: CONDOR_SWEEP_ISA if set, else the widest this CPU runs.
+std::atomic<const kernel::Entry*>& current_kernel() {
+  static std::atomic<const kernel::Entry*> current{[] {
+    const char* env = std::getenv("CONDOR_SWEEP_ISA");
+    return env != nullptr && *env != '\0' ? kernel_named(env) : runnable_kernels().front();
+  }()};
+  return current;
+}
+
+// The slot-table fields of a kernel's input.
+kernel::Input slot_input(const SlotTable& T) {
+  kernel::Input in{};
+  in.neighbour = T.neighbour.data();
+  in.kind_bits = T.kind_bits.data();
+  in.delta = T.uniform() ? nullptr : T.delta.data();
+  for (int k = 0; k < 3; ++k) {
+    in.half_k[k] = T.half_k[k];
+    in.rest_length[k] = T.rest_length[k];
+    in.half_l0_delta[k] = T.half_l0_delta[k];
+  }
+  in.uniform_delta = T.uniform_delta;
+  in.cells = T.kind_bits.size();
+  return in;
+}
+
+// The kernel's view of a plan and parameters, reading the packed rows `rows`; the sweep adds the
+// state it writes.
+kernel::Input kernel_input(const AnnealPlan& plan, const SweepParams& p, double* rows) {
+  const Model& m = *plan.model;
+  const WorkingAreaMask& mask = m.working_area;
+  kernel::Input in = slot_input(plan.slots);
+  in.fixed = m.lattice.fixed.data();
+  in.mask_everywhere = mask.is_everywhere();
+  in.mask_bits = mask.is_everywhere() ? nullptr : mask.voxel_words();
+  for (int a = 0; a < 3; ++a) {
+    in.mask_origin[a] = mask.origin()[a];
+    in.mask_dims[a] = std::uint64_t(mask.dims(a));
+  }
+  in.mask_inv_voxel = mask.inv_voxel();
+  in.penalty = m.penalty;
+  in.eta = p.eta;
+  in.cauchy = p.proposal == Proposal::cauchy;
+  in.three_scales = p.three_scales;
+  in.max_position_step = p.max_position_step;
+  in.position = scaled_ranges(p.position_range, p.max_position_step);
+  in.orientation = scaled_ranges(p.orientation_range, 0.0);
+  for (int t = 0; t < 3; ++t) in.trials[t] = p.trials[std::size_t(t)];
+  in.seed = p.seed;
+  in.sweep = p.sweep;
+  in.rows = rows;
+  return in;
 }
 
 void check_params(const SweepParams& p) {
@@ -561,15 +289,28 @@ AnnealPlan make_anneal_plan(const Model& model) {
 }
 
 SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params) {
+  SweepWorkspace workspace;
+  return sweep(plan, state, params, workspace);
+}
+
+SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params,
+                 SweepWorkspace& workspace) {
   check_params(params);
-  const Model& m = *plan.model;
-  const Kernel kernel{m.lattice, plan.slots, m.working_area, m.penalty, params};
+  const kernel::Entry& k = *current_kernel().load();
+  kernel::Input in = kernel_input(plan, params, packed_rows(state, workspace));
+  in.positions = state.positions.data();
+  in.orientations = state.orientations.data();
   SweepStats total;
   for (const auto& cells : plan.colour_cells) {
     total += tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, cells.size(), 256), SweepStats{},
         [&](const tbb::blocked_range<std::size_t>& r, SweepStats s) {
-          visit_cells(kernel, state, cells.data() + r.begin(), r.size(), s);
+          kernel::Counts c{};
+          k.visit_cells(in, cells.data() + r.begin(), r.size(), c);
+          for (std::size_t t = 0; t < 3; ++t) {
+            s.trials[t] += c.trials[t];
+            s.accepted[t] += c.accepted[t];
+          }
           return s;
         },
         [](SweepStats a, const SweepStats& b) { return a += b; });
@@ -651,90 +392,60 @@ SweepStats group_sweep(const AnnealPlan& plan, State& state, const SweepParams& 
 std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& state,
                                           const SweepParams& params, std::size_t samples) {
   check_params(params);
-  const Model& m = *plan.model;
-  const Lattice& L = m.lattice;
-  const Kernel kernel{L, plan.slots, m.working_area, m.penalty, params};
+  const Lattice& L = plan.model->lattice;
   const std::size_t n = L.cells();
   samples = std::min(samples, n);
+  SweepWorkspace workspace;
+  const kernel::Input in = kernel_input(plan, params, packed_rows(state, workspace));
+  const kernel::Entry& k = *current_kernel().load();
+  std::vector<Index> cells(samples);
+  for (std::size_t i = 0; i < samples; ++i) cells[i] = Index(i * n / samples);
+  std::vector<double> changes(3 * samples);
+  k.sample(in, cells.data(), samples, params.seed ^ kSampleSalt, changes.data());
   std::vector<double> out;
   out.reserve(3 * samples);
-  LaneNeighbourhood nb;
-  LaneCache cur, trial;
-  for (std::size_t first = 0; first < samples; first += kWidth) {
-    const int count = int(std::min<std::size_t>(kWidth, samples - first));
-    Index cells[kWidth];
-    LanePoints x, s;
-    Rngs rng;
-    Masks all{}, movable{};
-    for (int l = 0; l < kWidth; ++l) {
-      const auto c = Index((first + std::size_t(l < count ? l : 0)) * n / samples);
-      cells[l] = c;
-      gather(plan.slots, state, c, l, nb);
-      load_cell(state, c, l, x, s);
-      rng.state[l] = Rng(params.seed ^ kSampleSalt, std::uint64_t(c)).state();
-      all[l] = l < count ? -1 : 0;
-      movable[l] = all[l] & (L.fixed[std::size_t(c)] != 0 ? 0 : -1);
-    }
-    finish_gather(plan.slots, nb);
-    fill_cache(nb, x, cur);
-    const Doubles pen_x = kernel.pen(x, all);
-    const Doubles e = energy_from_cache(nb, cur, s, pen_x);
-    const Words draw = rng.next(all);
-    const LaneScales k = scales_of(draw, params.three_scales);
-    Doubles unused, u;
-    lanes::split_uniforms(draw, unused, u);
-    const LanePoints s_new = kernel.trial_orientation(rng, all, s, u, k);
-    const Doubles e_ori = energy_from_cache(nb, cur, s_new, pen_x);
-    // The position sample draws a scale of its own, and the both sample pairs that move with the
-    // orientation sample's turn, so its two changes can have different scales (a sweep's both
-    // trial uses one). The samples only set the initial eta (find_initial_eta).
-    LaneScales move_scales;
-    const LanePoints x_new = kernel.trial_position(rng, movable, x, move_scales);
-    fill_cache(nb, x_new, trial);
-    const Doubles pen_new = kernel.pen(x_new, movable);
-    const Doubles e_pos = energy_from_cache(nb, trial, s, pen_new);
-    const Doubles e_both = energy_from_cache(nb, trial, s_new, pen_new);
-    for (int l = 0; l < count; ++l) {
-      out.push_back(e_ori[l] - e[l]);
-      if (L.fixed[std::size_t(cells[l])]) continue;
-      out.push_back(e_pos[l] - e[l]);
-      out.push_back(e_both[l] - e[l]);
-    }
+  for (std::size_t i = 0; i < samples; ++i) {
+    out.push_back(changes[3 * i]);
+    if (L.fixed[std::size_t(cells[i])]) continue;
+    out.push_back(changes[3 * i + 1]);
+    out.push_back(changes[3 * i + 2]);
   }
   return out;
 }
 
 double kernel_energy_change(const AnnealPlan& plan, const State& state, Index cell, const Vec3& x,
                             const Vec3& s) {
-  const Model& m = *plan.model;
-  const SweepParams params;
-  const Kernel kernel{m.lattice, plan.slots, m.working_area, m.penalty, params};
-  // The cell goes into lane cell mod 8 and other cells, unmoved, into the other lanes, so that a
-  // lane mixed up anywhere in the kernel shows in the result.
-  const int target = int(cell % kWidth);
-  const auto n = std::int64_t(m.lattice.cells());
-  LaneNeighbourhood nb;
-  LaneCache cur, trial;
-  LanePoints x0, s0, x1, s1;
-  for (int l = 0; l < kWidth; ++l) {
-    const auto c = l == target ? cell : Index((std::int64_t(cell) + 7 * (l + 1)) % n);
-    gather(plan.slots, state, c, l, nb);
-    load_cell(state, c, l, x0, s0);
-  }
-  finish_gather(plan.slots, nb);
-  x1 = x0;
-  s1 = s0;
-  set_lane(x1, target, x.data());
-  set_lane(s1, target, s.data());
-  const Masks all = Masks(lanes::broadcast(0.0) == 0.0);
-  fill_cache(nb, x0, cur);
-  const Doubles pen0 = kernel.pen(x0, all);
-  const Doubles e0 = energy_from_cache(nb, cur, s0, pen0);
-  if (x == state.positions.row(cell).transpose()) {
-    return (energy_from_cache(nb, cur, s1, pen0) - e0)[target];
-  }
-  fill_cache(nb, x1, trial);
-  return (energy_from_cache(nb, trial, s1, kernel.pen(x1, all)) - e0)[target];
+  SweepWorkspace workspace;
+  const kernel::Input in = kernel_input(plan, SweepParams{}, packed_rows(state, workspace));
+  return current_kernel().load()->energy_change(in, cell, x.data(), s.data());
+}
+
+void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
+                            Points& grad_x, Points& grad_s) {
+  const auto n = static_cast<Index>(slots.kind_bits.size());
+  CONDOR_CHECK(state.positions.rows() == n && state.orientations.rows() == n);
+  grad_x.resize(n, 3);
+  grad_s.resize(n, 3);
+  kernel::Input in = slot_input(slots);
+  in.rows = packed_rows(state, workspace);
+  const kernel::Entry& k = *current_kernel().load();
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 512), [&](const tbb::blocked_range<Index>& r) {
+    k.gradient(in, r.begin(), r.end(), grad_x.data(), grad_s.data());
+  });
+}
+
+std::vector<std::string> runnable_sweep_kernels() {
+  std::vector<std::string> out;
+  for (const kernel::Entry* e : runnable_kernels()) out.emplace_back(e->isa);
+  return out;
+}
+
+std::string sweep_kernel_in_use() {
+  return current_kernel().load()->isa;
+}
+
+void use_sweep_kernel(const std::string& isa) {
+  current_kernel().store(kernel_named(isa));
 }
 
 }  // namespace condor

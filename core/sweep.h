@@ -8,13 +8,16 @@
 // updated concurrently. Cell c's random numbers in sweep k come from the counter-based stream
 // (seed, k, c) (core/rng.h), so the result is bit-identical for any number of threads.
 //
-// Vectorised across cells: the kernel updates eight cells of one colour at once, one per SIMD
-// lane (core/lanes.h), and draws its proposals by inverse CDF so that no lane waits on another's
-// rejection loop. A cell's result does not depend on which lane or thread updates it.
+// Vectorised across cells: the kernel (core/sweep_kernel.h) updates the cells of one colour a
+// vector at a time, one per SIMD lane (core/lanes.h; eight with AVX-512), and draws its proposals
+// by inverse CDF so that no lane waits on another's rejection loop. It is compiled once per
+// instruction set and picked at run time; a cell's result does not depend on the instruction
+// set, its lane or its thread.
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/model.h"
@@ -88,6 +91,19 @@ inline bool metropolis_accept(double dE, double eta, double u) {
 /// The energy change of each trial equals move_energy_change (core/energy.h) to rounding.
 SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params);
 
+/// Scratch memory of sweep(): the cells' positions and orientations packed into one 64-byte row
+/// per cell (x, y, z, s_x, s_y, s_z and two zeros), refilled from the state at the start of every
+/// sweep, so that the kernel reads a neighbour with one aligned load instead of six scattered ones.
+/// A caller that sweeps many times keeps one to reuse its allocation; one workspace serves one
+/// sweep at a time.
+struct SweepWorkspace {
+  std::vector<double> storage;
+};
+
+/// sweep() with a workspace kept by the caller; the result is the same.
+SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params,
+                 SweepWorkspace& workspace);
+
 /// Group moves (the paper's updates "for groups of cells"): `groups` rigid translations of a cell
 /// and its nearest neighbours (13 cells, none fixed), by a proposal of range
 /// params.position_range, bounded by params.max_position_step. Springs inside the group keep their
@@ -100,6 +116,21 @@ SweepStats group_sweep(const AnnealPlan& plan, State& state, const SweepParams& 
 /// evenly over the lattice, one trial of each kind; used to find the initial eta at a fixed range.
 std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& state,
                                           const SweepParams& params, std::size_t samples);
+
+/// dE/dx and the tangent part of dE/ds of every cell by the lane kernel in use, into grad_x and
+/// grad_s (resized to #cells by 3): fast_energy_gradient (core/relaxer.h), which calls it.
+void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
+                            Points& grad_x, Points& grad_s);
+
+/// The sweep kernels this CPU can run, widest first: "avx512" (x86-64-v4), "avx2" (x86-64-v3),
+/// "baseline" (any x86-64, or the build's own target elsewhere). All give bit-identical results;
+/// they differ only in speed.
+std::vector<std::string> runnable_sweep_kernels();
+/// The kernel sweeps use: the environment's CONDOR_SWEEP_ISA if set, else the widest runnable.
+std::string sweep_kernel_in_use();
+/// Use the kernel named `isa` from now on (for tests and benchmarks; not while a sweep runs).
+/// Throws InvalidInput when this CPU cannot run it.
+void use_sweep_kernel(const std::string& isa);
 
 /// The energy change the sweep kernel computes for moving `cell` to position x and orientation s
 /// (unit), by the kernel's own code path: the cached (no sqrt) path when x is the cell's current

@@ -42,9 +42,12 @@ class WorkingAreaMask {
   }
 
   bool is_everywhere() const { return everywhere_; }
-  /// The voxel test of inside() on its own, for callers that compute the voxel index themselves
-  /// (the sweep kernel, eight cells at a time): voxel (i, j, k) is bit (k dims(1) + j) dims(0) + i.
+  /// The voxel test of inside() on its own, for callers that compute the voxel index themselves:
+  /// voxel (i, j, k) is bit (k dims(1) + j) dims(0) + i.
   bool voxel_inside(std::uint64_t bit) const { return (bits_[bit >> 6] >> (bit & 63)) & 1u; }
+  /// The voxel bits as words (bit b of the grid is bit b mod 64 of word b / 64), for the sweep
+  /// kernel (core/sweep_kernel.h); empty for everywhere().
+  const std::uint64_t* voxel_words() const { return bits_.data(); }
   double inv_voxel() const { return inv_voxel_; }
   double voxel() const { return voxel_; }
   const Vec3& origin() const { return origin_; }

@@ -69,10 +69,11 @@ void BM_Sweep(benchmark::State& bench, double scale, std::array<int, 3> trials_p
   p.orientation_range = 0.3;
   p.trials = trials_per_visit;
   tbb::task_arena arena(int(bench.range(0)));
+  SweepWorkspace workspace;  // kept across sweeps, as the annealer keeps it
   std::uint64_t trials = 0, accepted = 0;
   for (auto _ : bench) {
     arena.execute([&] {
-      const SweepStats st = sweep(f.plan, s, p);
+      const SweepStats st = sweep(f.plan, s, p, workspace);
       trials += st.total_trials();
       accepted += st.total_accepted();
     });

@@ -4,11 +4,40 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include "core/rng.h"
 
 #pragma GCC diagnostic ignored "-Wpsabi"  // lane vectors by value in a test, as in the kernel
 
 namespace condor::lanes {
 namespace {
+
+// f applied to the values v, kWidth lanes at a time (this test's width is the build's baseline).
+template <class F>
+std::vector<double> lane_map(const std::vector<double>& v, F f) {
+  std::vector<double> out(v.size());
+  for (std::size_t k = 0; k < v.size(); k += kWidth) {
+    Doubles x = broadcast(0.0);
+    for (int l = 0; l < kWidth && k + std::size_t(l) < v.size(); ++l) x[l] = v[k + std::size_t(l)];
+    const Doubles y = f(x);
+    for (int l = 0; l < kWidth && k + std::size_t(l) < v.size(); ++l)
+      out[k + std::size_t(l)] = y[l];
+  }
+  return out;
+}
+
+TEST(Lanes, SplitMixConstantsAndSeedingAreTheScalarRngs) {
+  static_assert(kGamma == Rng::kGamma);
+  Rngs lanes{};
+  Words streams;
+  for (int l = 0; l < kWidth; ++l)
+    streams[l] = std::uint64_t(1000 + 7 * l) << (l % 3 == 0 ? 32 : 0);
+  lanes.seed(0x5eedULL, streams);
+  for (int l = 0; l < kWidth; ++l) {
+    EXPECT_EQ(lanes.state[l], Rng(0x5eedULL, streams[l]).state()) << "lane " << l;
+  }
+}
 
 TEST(Lanes, EachStreamDrawsWhatAScalarRngDraws) {
   Rng scalar[kWidth];
@@ -62,8 +91,8 @@ TEST(Lanes, ExpNonpositiveIsWithinTwoUlpOfStdExp) {
 TEST(Lanes, ExpNonpositiveEdgeCases) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  const Doubles x = {0.0, -0.0, -1e-300, -700.0, -800.0, -inf, nan, 5.0};
-  const Doubles e = exp_nonpositive(x);
+  const std::vector<double> e = lane_map({0.0, -0.0, -1e-300, -700.0, -800.0, -inf, nan, 5.0},
+                                         [](Doubles x) { return exp_nonpositive(x); });
   EXPECT_EQ(e[0], 1.0);
   EXPECT_EQ(e[1], 1.0);
   EXPECT_EQ(e[2], 1.0);
@@ -92,7 +121,8 @@ TEST(Lanes, TanPiIsOddAndWithinFourUlpOfTan) {
   }
   EXPECT_LT(worst, 4.0 * std::numeric_limits<double>::epsilon());
   const double edge = 0.5 - 0x1.0p-33;
-  const Doubles t = tan_pi(Doubles{edge, -edge, 0.25, -0.25, 0.0, 0.125, 0.375, 1e-9});
+  const std::vector<double> t = lane_map({edge, -edge, 0.25, -0.25, 0.0, 0.125, 0.375, 1e-9},
+                                         [](Doubles v) { return tan_pi(v); });
   EXPECT_TRUE(std::isfinite(t[0]));
   EXPECT_NEAR(t[0], 1.0 / (3.14159265358979323846 * 0x1.0p-33), 1e-6 * t[0]);
   EXPECT_EQ(t[1], -t[0]);
@@ -104,24 +134,48 @@ TEST(Lanes, TanPiIsOddAndWithinFourUlpOfTan) {
 }
 
 TEST(Lanes, SplitUniformsAreSymmetricAboutOneHalf) {
+  const std::uint64_t words[4] = {0, ~0ULL, 0xffffffffULL, 0xffffffff00000000ULL};
+  for (const std::uint64_t w : words) {
+    Doubles high, low;
+    split_uniforms(broadcast_word(w), high, low);
+    const double h = high[kWidth - 1], lo = low[kWidth - 1];
+    EXPECT_EQ(h, (double(w >> 32) + 0.5) * 0x1.0p-32);
+    EXPECT_EQ(lo, (double(w & 0xffffffffULL) + 0.5) * 0x1.0p-32);
+    EXPECT_GT(h, 0.0);
+    EXPECT_LT(h, 1.0);
+  }
   Doubles high, low;
-  split_uniforms(Words{0, ~0ULL, 0xffffffffULL, 0xffffffff00000000ULL, 0, 0, 0, 0}, high, low);
+  split_uniforms(broadcast_word(0), high, low);
   EXPECT_EQ(high[0], 0x1.0p-33);
-  EXPECT_EQ(low[0], 0x1.0p-33);
-  EXPECT_EQ(high[1], 1.0 - 0x1.0p-33);
-  EXPECT_EQ(low[1], 1.0 - 0x1.0p-33);
-  EXPECT_EQ(high[2] - 0.5, -(low[2] - 0.5));
-  EXPECT_EQ(high[3] - 0.5, -(low[3] - 0.5));
+  split_uniforms(broadcast_word(~0ULL), high, low);
+  EXPECT_EQ(low[0], 1.0 - 0x1.0p-33);
+  EXPECT_EQ(high[0] - 0.5, -(0x1.0p-33 - 0.5)) << "the grid is symmetric about 1/2";
 }
 
 TEST(Lanes, SelectAnyAndCount) {
-  const Masks m = {-1, 0, 0, -1, 0, 0, 0, -1};
+  Masks m{};
+  int expected = 0;
+  for (int l = 0; l < kWidth; ++l) {
+    m[l] = l % 3 == 0 ? -1 : 0;
+    expected += l % 3 == 0;
+  }
   EXPECT_TRUE(any(m));
-  EXPECT_EQ(count(m), 3);
+  EXPECT_EQ(count(m), expected);
   EXPECT_FALSE(any(Masks{}));
-  const Doubles a = broadcast(1.0), b = broadcast(2.0);
+  EXPECT_EQ(count(Masks{}), 0);
+  const Doubles a = broadcast(1.0), b = broadcast(-2.5);
   const Doubles s = select(m, a, b);
-  for (int l = 0; l < kWidth; ++l) EXPECT_EQ(s[l], m[l] ? 1.0 : 2.0);
+  for (int l = 0; l < kWidth; ++l) EXPECT_EQ(s[l], m[l] ? 1.0 : -2.5);
+  // Bitwise: a NaN, an infinity and signed zeros pass through unchanged.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Doubles odd = select(m, broadcast(nan), broadcast(-0.0));
+  for (int l = 0; l < kWidth; ++l) {
+    if (m[l]) {
+      EXPECT_TRUE(std::isnan(odd[l]));
+    } else {
+      EXPECT_TRUE(std::signbit(odd[l]) && odd[l] == 0.0);
+    }
+  }
 }
 
 }  // namespace

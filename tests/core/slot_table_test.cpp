@@ -20,6 +20,7 @@ constexpr double kL0 = 100.0;
 void expect_rows_match(const Lattice& L, const SlotTable& t) {
   ASSERT_EQ(t.neighbour.size(), L.cells() * kSlotsPadded);
   ASSERT_EQ(t.kind.size(), L.cells() * kSlotsPadded);
+  ASSERT_EQ(t.kind_bits.size(), L.cells());
   for (std::size_t c = 0; c < L.cells(); ++c) {
     const int count = L.neighbour_count[c];
     for (int q = 0; q < kSlotsPadded; ++q) {
@@ -39,6 +40,10 @@ void expect_rows_match(const Lattice& L, const SlotTable& t) {
           EXPECT_EQ(t.delta[o], 0.0);
         }
       }
+      // The same kinds as bits: slot q nearest <=> bit q, next-nearest <=> bit 32 + q.
+      const std::uint64_t bits = t.kind_bits[c];
+      EXPECT_EQ((bits >> q) & 1u, t.kind[o] == kSlotNearest ? 1u : 0u) << "cell " << c;
+      EXPECT_EQ((bits >> (32 + q)) & 1u, t.kind[o] == kSlotNextNearest ? 1u : 0u) << "cell " << c;
     }
   }
 }

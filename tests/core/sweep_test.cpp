@@ -242,7 +242,7 @@ TEST_F(SweepOnPillarBox, PositionProposalsFollowTheirTruncatedDistributions) {
 }
 
 TEST_F(SweepOnPillarBox, ResultDoesNotDependOnWhichCellsShareAVector) {
-  // The kernel updates eight cells of a colour at once. Rotating each colour's cell list by 3
+  // The kernel updates 8, 4 or 2 cells of a colour at once. Rotating each colour's cell list by 3
   // regroups every cell with other lane mates (and puts different cells in the short last
   // group); the cells of a colour share no spring, so the state must be bit-identical.
   const AnnealPlan plan = make_anneal_plan(model);
@@ -264,6 +264,76 @@ TEST_F(SweepOnPillarBox, ResultDoesNotDependOnWhichCellsShareAVector) {
   EXPECT_TRUE(a.positions == b.positions);
   EXPECT_TRUE(a.orientations == b.orientations);
   EXPECT_FALSE(a.positions == cast_state(model.lattice, 5).positions) << "the sweeps moved cells";
+}
+
+TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
+  // Every kernel this CPU can run (AVX-512, AVX2, baseline SSE2) must give the same state, the
+  // same acceptance counts, the same initial-eta samples, the same energy changes and the same
+  // gradient, with a uniform Delta and with Delta per spring. This project's machines run all three.
+  const std::vector<std::string> isas = runnable_sweep_kernels();
+  ASSERT_FALSE(isas.empty());
+  EXPECT_EQ(isas.back(), "baseline");
+  EXPECT_EQ(sweep_kernel_in_use(), isas.front()) << "the widest kernel is the default";
+  Model varied = model;
+  for (std::size_t sp = 0; sp < varied.lattice.delta.size(); ++sp) {
+    varied.lattice.delta[sp] = 0.5 + 0.15 * double(sp % 3);
+  }
+  SweepParams p;
+  p.eta = 50.0;
+  p.position_range = 5.0;
+  p.max_position_step = 4.0;
+  struct Result {
+    State state;
+    std::vector<std::uint64_t> accepted;
+    std::vector<double> samples;
+    double change;
+    Points grad_x, grad_s;
+  };
+  for (const Model* m : {&model, &varied}) {
+    const AnnealPlan plan = make_anneal_plan(*m);
+    ASSERT_EQ(plan.slots.uniform(), m == &model);
+    std::vector<Result> results;
+    for (const std::string& isa : isas) {
+      use_sweep_kernel(isa);
+      Result r{cast_state(m->lattice, 6), {}, {}, 0.0, {}, {}};
+      SweepParams q = p;
+      for (int k = 0; k < 3; ++k, ++q.sweep) {
+        const SweepStats st = sweep(plan, r.state, q);
+        r.accepted.insert(r.accepted.end(), st.accepted.begin(), st.accepted.end());
+      }
+      r.samples = sample_energy_changes(plan, r.state, q, 50);
+      const Index cell = Index(m->lattice.cells() / 2);
+      const Vec3 x = r.state.positions.row(cell).transpose() + Vec3(0.3, -0.2, 0.1);
+      r.change = kernel_energy_change(plan, r.state, cell, x, Vec3(0.0, 0.6, 0.8));
+      SweepWorkspace w;
+      kernel_energy_gradient(plan.slots, r.state, w, r.grad_x, r.grad_s);
+      results.push_back(std::move(r));
+    }
+    use_sweep_kernel(isas.front());
+    for (std::size_t i = 1; i < results.size(); ++i) {
+      SCOPED_TRACE(isas[i] + " against " + isas[0] +
+                   (m == &model ? ", uniform Delta" : ", Delta per spring"));
+      EXPECT_TRUE(results[i].state.positions == results[0].state.positions);
+      EXPECT_TRUE(results[i].state.orientations == results[0].state.orientations);
+      EXPECT_EQ(results[i].accepted, results[0].accepted);
+      EXPECT_EQ(results[i].samples, results[0].samples);
+      EXPECT_EQ(results[i].change, results[0].change);
+      EXPECT_TRUE(results[i].grad_x == results[0].grad_x);
+      EXPECT_TRUE(results[i].grad_s == results[0].grad_s);
+    }
+    EXPECT_FALSE(results[0].state.positions == cast_state(m->lattice, 6).positions);
+  }
+}
+
+TEST(SweepKernel, AnUnknownOrUnrunnableInstructionSetIsRefusedByName) {
+  try {
+    use_sweep_kernel("avx1024");
+    FAIL() << "no throw";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("'avx1024'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(sweep_kernel_in_use(), runnable_sweep_kernels().front()) << "unchanged by the refusal";
 }
 
 TEST_F(SweepOnPillarBox, BitIdenticalForOneAndTwoThreads) {

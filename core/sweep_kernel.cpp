@@ -1,0 +1,651 @@
+// The sweep's lane kernel (core/sweep_kernel.h): kWidth cells of one colour at once (8 with
+// AVX-512, 4 with AVX2, 2 with SSE2), one per SIMD lane. Compiled once per instruction set;
+// CONDOR_KERNEL_ENTRY names this object's Entry.
+//
+// Every lane operation is an IEEE operation on that lane alone, the build disables multiply-add
+// contraction and no sum is reordered, so every instruction set rounds every operation alike:
+// results are bit-identical across them (tested:
+// SweepOnPillarBox.InstructionSetsAgreeBitForBit).
+
+#include "core/sweep_kernel.h"
+
+#include <cstring>
+
+#include "core/lanes.h"
+
+#ifndef CONDOR_KERNEL_ENTRY
+#error "CONDOR_KERNEL_ENTRY names this object's kernel (core/CMakeLists.txt)"
+#endif
+
+// Lane vectors pass by value only between always-inlined functions (core/lanes.h), so GCC's
+// note that their ABI differs between ISA levels does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#define CONDOR_STRINGIFY_(x) #x
+#define CONDOR_STRINGIFY(x) CONDOR_STRINGIFY_(x)
+
+namespace condor::sweep_kernel {
+namespace {
+
+using lanes::Doubles;
+using lanes::kWidth;
+using lanes::load;
+using lanes::Masks;
+using lanes::Rngs;
+using lanes::store;
+using lanes::Words;
+using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
+#define CONDOR_SWEEP_INLINE [[gnu::always_inline]] inline
+
+// The lane kernel vectorises across cells, not slots, so it loops over the kSlots slots a cell
+// can fill; slots 18 and 19 of the table are always padding.
+static_assert(kSlots % 2 == 0 && kSlots <= kSlotStride);
+static_assert(kRowDoubles == 8 && kWidth <= kRowDoubles);
+constexpr double kTinyLength = 1e-300;  // µm; far below any length a state can have
+// Slot kinds (core/slot_table.h).
+constexpr int kNearest = 0, kNextNearest = 1, kEmpty = 2;
+enum { kPosition = 0, kOrientation = 1, kBoth = 2 };
+
+CONDOR_SWEEP_INLINE std::uint64_t stream_id(std::uint64_t sweep, std::uint64_t item) {
+  return (sweep << 32) ^ item;
+}
+
+// The springs of kWidth cells, one cell per lane, gathered once per visit so that their trials
+// run on contiguous data: [slot][lane]. Empty slots have k = 0 and contribute exactly 0.
+struct LaneNeighbourhood {
+  alignas(64) double x[kSlots][kWidth], y[kSlots][kWidth], z[kSlots][kWidth];
+  alignas(64) double sx[kSlots][kWidth], sy[kSlots][kWidth], sz[kSlots][kWidth];
+  alignas(64) double l0[kSlots][kWidth];
+  alignas(64) double half_k[kSlots][kWidth];    // kappa_ij / 2
+  alignas(64) double half_l0d[kSlots][kWidth];  // l0_ij Delta_ij / 2
+};
+
+// What does not depend on a cell's own orientation, for its current position. With
+// l^ = l / |l| and c = l^ . s, spring_energy's residual is
+//   r = |l| - l_u = (|l| - l0 + l0 Delta/2 (2 - c_j^2)) - (l0 Delta / 2) c_i^2 = a - b c_i^2,
+// so an orientation-only trial costs a dot product per spring and no sqrt.
+struct LaneCache {
+  alignas(64) double hx[kSlots][kWidth], hy[kSlots][kWidth], hz[kSlots][kWidth];  // l^
+  alignas(64) double a[kSlots][kWidth];
+};
+
+struct LanePoints {
+  Doubles x, y, z;
+};
+
+CONDOR_SWEEP_INLINE LanePoints select(Masks m, const LanePoints& a, const LanePoints& b) {
+  return {lanes::select(m, a.x, b.x), lanes::select(m, a.y, b.y), lanes::select(m, a.z, b.z)};
+}
+
+CONDOR_SWEEP_INLINE Masks all_lanes() {
+  return Masks(lanes::broadcast(0.0) == 0.0);
+}
+
+// v[kind] per lane, for a per-kind constant of the slot table.
+CONDOR_SWEEP_INLINE Doubles by_kind(Masks nearest, Masks next_nearest, const double* v) {
+  return lanes::select(
+      nearest, lanes::broadcast(v[kNearest]),
+      lanes::select(next_nearest, lanes::broadcast(v[kNextNearest]), lanes::broadcast(v[kEmpty])));
+}
+
+// The kWidth rows r (packed rows, kRowDoubles each) transposed into the lanes: columns 0-5 (x, y,
+// z, s_x, s_y, s_z) into out[0..5]. Shuffles only, so exact.
+CONDOR_SWEEP_INLINE void transpose_rows(const double* const* row, Doubles (&out)[6]) {
+#if CONDOR_LANES_WIDTH == 8
+  {
+    Doubles r[8];
+    for (int l = 0; l < 8; ++l) r[l] = load(row[l]);
+    // Rows 2q, 2q + 1 interleaved: columns 0-3 in lo, 4-7 in hi.
+    Doubles lo[4], hi[4];
+    for (int q = 0; q < 4; ++q) {
+      lo[q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 8, 1, 9, 2, 10, 3, 11);
+      hi[q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 4, 12, 5, 13, 6, 14, 7, 15);
+    }
+    // Rows 4h..4h + 3 of two columns each: (0, 1), (2, 3), (4, 5).
+    Doubles c01[2], c23[2], c45[2];
+    for (int h = 0; h < 2; ++h) {
+      c01[h] = __builtin_shufflevector(lo[2 * h], lo[2 * h + 1], 0, 1, 8, 9, 2, 3, 10, 11);
+      c23[h] = __builtin_shufflevector(lo[2 * h], lo[2 * h + 1], 4, 5, 12, 13, 6, 7, 14, 15);
+      c45[h] = __builtin_shufflevector(hi[2 * h], hi[2 * h + 1], 0, 1, 8, 9, 2, 3, 10, 11);
+    }
+    out[0] = __builtin_shufflevector(c01[0], c01[1], 0, 1, 2, 3, 8, 9, 10, 11);
+    out[1] = __builtin_shufflevector(c01[0], c01[1], 4, 5, 6, 7, 12, 13, 14, 15);
+    out[2] = __builtin_shufflevector(c23[0], c23[1], 0, 1, 2, 3, 8, 9, 10, 11);
+    out[3] = __builtin_shufflevector(c23[0], c23[1], 4, 5, 6, 7, 12, 13, 14, 15);
+    out[4] = __builtin_shufflevector(c45[0], c45[1], 0, 1, 2, 3, 8, 9, 10, 11);
+    out[5] = __builtin_shufflevector(c45[0], c45[1], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+#elif CONDOR_LANES_WIDTH == 4
+  {
+    // Columns 0-3 of each row, then 4-5.
+    Doubles a[4], b[4];
+    for (int l = 0; l < 4; ++l) {
+      a[l] = load(row[l]);
+      b[l] = load(row[l] + 4);
+    }
+    const Doubles t0 = __builtin_shufflevector(a[0], a[1], 0, 4, 2, 6);  // x0 x1 z0 z1
+    const Doubles t1 = __builtin_shufflevector(a[0], a[1], 1, 5, 3, 7);  // y0 y1 sx0 sx1
+    const Doubles t2 = __builtin_shufflevector(a[2], a[3], 0, 4, 2, 6);
+    const Doubles t3 = __builtin_shufflevector(a[2], a[3], 1, 5, 3, 7);
+    const Doubles u0 = __builtin_shufflevector(b[0], b[1], 0, 4, 1, 5);  // sy0 sy1 sz0 sz1
+    const Doubles u1 = __builtin_shufflevector(b[2], b[3], 0, 4, 1, 5);
+    out[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    out[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    out[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    out[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+    out[4] = __builtin_shufflevector(u0, u1, 0, 1, 4, 5);
+    out[5] = __builtin_shufflevector(u0, u1, 2, 3, 6, 7);
+  }
+#else
+  static_assert(kWidth == 2);
+  for (int q = 0; q < 3; ++q) {
+    const Doubles a = load(row[0] + 2 * q), b = load(row[1] + 2 * q);
+    out[2 * q] = __builtin_shufflevector(a, b, 0, 2);
+    out[2 * q + 1] = __builtin_shufflevector(a, b, 1, 3);
+  }
+#endif
+}
+
+// x and s <- the positions and orientations of cells[0..kWidth), from their packed rows.
+CONDOR_SWEEP_INLINE void load_cells(const Input& in, const CellIndex* cells, LanePoints& x,
+                                    LanePoints& s) {
+  const double* row[kWidth];
+  for (int l = 0; l < kWidth; ++l) row[l] = in.rows + kRowDoubles * std::size_t(cells[l]);
+  Doubles column[6];
+  transpose_rows(row, column);
+  x = {column[0], column[1], column[2]};
+  s = {column[3], column[4], column[5]};
+}
+
+// Every lane's neighbourhood: lane l <- the positions and orientations of the neighbours of
+// cells[l], slot by slot, with one aligned row per neighbour transposed into the lanes; then the
+// per-slot constants from the cells' kinds (SlotTable::kind_bits), a vector at a time.
+CONDOR_SWEEP_INLINE void gather(const Input& in, const CellIndex* cells, LaneNeighbourhood& nb) {
+  const CellIndex* neighbour[kWidth];
+  Words bits;
+  for (int l = 0; l < kWidth; ++l) {
+    neighbour[l] = in.neighbour + std::size_t(cells[l]) * kSlotStride;
+    bits[l] = in.kind_bits[cells[l]];
+  }
+  for (int n = 0; n < kSlots; ++n) {
+    const double* row[kWidth];
+    for (int l = 0; l < kWidth; ++l) row[l] = in.rows + kRowDoubles * std::size_t(neighbour[l][n]);
+    Doubles column[6];
+    transpose_rows(row, column);
+    store(nb.x[n], column[0]);
+    store(nb.y[n], column[1]);
+    store(nb.z[n], column[2]);
+    store(nb.sx[n], column[3]);
+    store(nb.sy[n], column[4]);
+    store(nb.sz[n], column[5]);
+  }
+  if (in.delta != nullptr) {
+    for (int l = 0; l < kWidth; ++l) {
+      const double* delta = in.delta + std::size_t(cells[l]) * kSlotStride;
+      for (int n = 0; n < kSlots; ++n) nb.half_l0d[n][l] = delta[n];  // scaled below
+    }
+  }
+  const Words one = lanes::broadcast_word(1);
+  for (int n = 0; n < kSlots; ++n) {
+    const Masks nearest = ((bits >> n) & one) != 0;
+    const Masks next_nearest = ((bits >> (32 + n)) & one) != 0;
+    const Doubles l0 = by_kind(nearest, next_nearest, in.rest_length);
+    store(nb.l0[n], l0);
+    store(nb.half_k[n], by_kind(nearest, next_nearest, in.half_k));
+    store(nb.half_l0d[n], in.delta == nullptr ? by_kind(nearest, next_nearest, in.half_l0_delta)
+                                              : 0.5 * l0 * load(nb.half_l0d[n]));
+  }
+}
+
+CONDOR_SWEEP_INLINE Doubles lane_sqrt(Doubles v) {
+  Doubles r;
+  for (int l = 0; l < kWidth; ++l) r[l] = __builtin_sqrt(v[l]);
+  return r;
+}
+
+// Local energies from the cache for orientations q: the penalties `start` plus the springs, in
+// slot order (two partial sums, even and odd slots, for a shorter dependency chain). Equal to
+// cell_energy_at (core/energy.h) to rounding (~1e-16 relative per spring).
+CONDOR_SWEEP_INLINE Doubles energy_from_cache(const LaneNeighbourhood& __restrict nb,
+                                              const LaneCache& __restrict sc, const LanePoints& q,
+                                              Doubles start) {
+  Doubles even = lanes::broadcast(0.0), odd = even;
+  for (int n = 0; n < kSlots; n += 2) {
+    const Doubles c0 = load(sc.hx[n]) * q.x + load(sc.hy[n]) * q.y + load(sc.hz[n]) * q.z;
+    const Doubles c1 =
+        load(sc.hx[n + 1]) * q.x + load(sc.hy[n + 1]) * q.y + load(sc.hz[n + 1]) * q.z;
+    const Doubles r0 = load(sc.a[n]) - load(nb.half_l0d[n]) * (c0 * c0);
+    const Doubles r1 = load(sc.a[n + 1]) - load(nb.half_l0d[n + 1]) * (c1 * c1);
+    even += load(nb.half_k[n]) * (r0 * r0);
+    odd += load(nb.half_k[n + 1]) * (r1 * r1);
+  }
+  return start + (even + odd);
+}
+
+CONDOR_SWEEP_INLINE void fill_cache(const LaneNeighbourhood& __restrict nb, const LanePoints& x,
+                                    LaneCache& __restrict sc) {
+  for (int n = 0; n < kSlots; ++n) {
+    const Doubles lx = load(nb.x[n]) - x.x, ly = load(nb.y[n]) - x.y, lz = load(nb.z[n]) - x.z;
+    const Doubles len = lane_sqrt(lx * lx + ly * ly + lz * lz);
+    // Branch-free 1/|l|: for any |l| above 1e-284 µm adding 1e-300 is exact, and at |l| = 0,
+    // l = 0 gives c_i = c_j = 0 as in spring_energy.
+    const Doubles inv = 1.0 / (len + kTinyLength);
+    const Doubles hx = lx * inv, hy = ly * inv, hz = lz * inv;
+    const Doubles cj = hx * load(nb.sx[n]) + hy * load(nb.sy[n]) + hz * load(nb.sz[n]);
+    store(sc.hx[n], hx);
+    store(sc.hy[n], hy);
+    store(sc.hz[n], hz);
+    store(sc.a[n], (len - load(nb.l0[n])) + load(nb.half_l0d[n]) * (2.0 - cj * cj));
+  }
+}
+
+// cur[slot] <- m ? trial[slot] : cur[slot], after the lanes of m took their trial position.
+CONDOR_SWEEP_INLINE void keep_trial_cache(Masks m, const LaneCache& __restrict trial,
+                                          LaneCache& __restrict cur) {
+  for (int n = 0; n < kSlots; ++n) {
+    store(cur.hx[n], lanes::select(m, load(trial.hx[n]), load(cur.hx[n])));
+    store(cur.hy[n], lanes::select(m, load(trial.hy[n]), load(cur.hy[n])));
+    store(cur.hz[n], lanes::select(m, load(trial.hz[n]), load(cur.hz[n])));
+    store(cur.a[n], lanes::select(m, load(trial.a[n]), load(cur.a[n])));
+  }
+}
+
+// The proposals of core/sweep.h, eight lanes at a time, each lane from its own stream. They are
+// drawn by inverse CDF rather than by rejection, so no lane waits for another: a position
+// component is r tan(pi (u - 1/2)) (Cauchy) or r (u - 1/2) (step), truncated to |d| <= cap by
+// drawing u from the matching sub-interval (the same distribution as redrawing beyond the cap).
+
+// A lane's scale index 0, 1, 2 (equally likely, from the high 32 bits of a draw), as masks.
+struct LaneScales {
+  Masks first, second;  // index 0, index 1; neither: index 2
+  CONDOR_SWEEP_INLINE Doubles pick(const double v[3]) const {
+    return lanes::select(first, lanes::broadcast(v[0]),
+                         lanes::select(second, lanes::broadcast(v[1]), lanes::broadcast(v[2])));
+  }
+};
+
+CONDOR_SWEEP_INLINE LaneScales scales_of(Words draw, bool three_scales) {
+  if (!three_scales) return {all_lanes(), Masks{}};
+  const Words k = ((draw >> 32) * 3) >> 32;
+  return {Masks(k == 0), Masks(k == 1)};
+}
+
+// One position component from a uniform u in (0, 1), for the lanes' scales.
+CONDOR_SWEEP_INLINE Doubles position_component(Doubles u, bool cauchy, const ScaledRanges& r,
+                                               const LaneScales& k, double cap) {
+  const Doubles v = u - 0.5;  // exact, in (-1/2, 1/2)
+  if (!cauchy) return 2.0 * k.pick(r.step_half) * v;
+  const Doubles d = k.pick(r.range) * lanes::tan_pi(v * k.pick(r.cauchy_fraction));
+  if (!(cap > 0.0)) return d;
+  // tan's rounding could step a hair past the cap; the clamp keeps d odd in v.
+  const Doubles c = lanes::broadcast(cap);
+  return lanes::select(d > c, c, lanes::select(d < -c, -c, d));
+}
+
+// The angular variate a of an orientation move from a uniform u in (0, 1).
+CONDOR_SWEEP_INLINE Doubles angular_step(Doubles u, bool cauchy, const ScaledRanges& r,
+                                         const LaneScales& k) {
+  const Doubles v = u - 0.5;
+  if (!cauchy) return k.pick(r.range) * v;
+  return k.pick(r.range) * lanes::tan_pi(v);
+}
+
+// A direction uniform on the unit sphere (Marsaglia 1972: (u, v) uniform in the unit disc,
+// S = u^2 + v^2, w = (2u sqrt(1 - S), 2v sqrt(1 - S), 1 - 2S)), two candidates per round, so
+// that a lane repeats with probability (1 - pi/4)^2 = 4.6%.
+CONDOR_SWEEP_INLINE LanePoints unit_direction(Rngs& rng, Masks m) {
+  LanePoints w{lanes::broadcast(0.0), lanes::broadcast(0.0), lanes::broadcast(1.0)};
+  Masks need = m;
+  while (lanes::any(need)) {
+    Doubles u1, v1, u2, v2;
+    lanes::split_uniforms(rng.next(need), u1, v1);
+    lanes::split_uniforms(rng.next(need), u2, v2);
+    u1 = 2.0 * u1 - 1.0, v1 = 2.0 * v1 - 1.0, u2 = 2.0 * u2 - 1.0, v2 = 2.0 * v2 - 1.0;
+    const Doubles s1 = u1 * u1 + v1 * v1, s2 = u2 * u2 + v2 * v2;
+    const Masks ok1 = s1 < 1.0, ok2 = s2 < 1.0;
+    const Doubles u = lanes::select(ok1, u1, u2), v = lanes::select(ok1, v1, v2);
+    const Doubles sq = lanes::select(ok1, s1, s2);
+    const Doubles f = 2.0 * lane_sqrt(lanes::select(ok1 | ok2, 1.0 - sq, lanes::broadcast(0.0)));
+    const Masks done = need & (ok1 | ok2);
+    w = select(done, LanePoints{f * u, f * v, 1.0 - 2.0 * sq}, w);
+    need &= ~done;
+  }
+  return w;
+}
+
+// s' = normalise(s + a w), w uniform on the unit sphere: both angles of the paper's update at
+// once, in a frame that has no pole, and symmetric (the density of s' depends only on its angle
+// to s). Large Cauchy steps make s' a uniformly random direction.
+CONDOR_SWEEP_INLINE LanePoints turned(const LanePoints& s, Doubles a, const LanePoints& w) {
+  const LanePoints t{s.x + a * w.x, s.y + a * w.y, s.z + a * w.z};
+  const Doubles norm = lane_sqrt(t.x * t.x + t.y * t.y + t.z * t.z);
+  return select(norm > 0.0, LanePoints{t.x / norm, t.y / norm, t.z / norm}, s);
+}
+
+// x + d for the lanes of m: the lanes' scales and d_x from one draw, d_y and d_z from another.
+CONDOR_SWEEP_INLINE LanePoints trial_position(const Input& in, Rngs& rng, Masks m,
+                                              const LanePoints& x, LaneScales& k) {
+  const Words first = rng.next(m), second = rng.next(m);
+  k = scales_of(first, in.three_scales);
+  Doubles unused, ux, uy, uz;
+  lanes::split_uniforms(first, unused, ux);
+  lanes::split_uniforms(second, uy, uz);
+  const double cap = in.max_position_step;
+  return {x.x + position_component(ux, in.cauchy, in.position, k, cap),
+          x.y + position_component(uy, in.cauchy, in.position, k, cap),
+          x.z + position_component(uz, in.cauchy, in.position, k, cap)};
+}
+
+// s turned by an angular step of the lanes' scales k, drawn from the uniform u.
+CONDOR_SWEEP_INLINE LanePoints trial_orientation(const Input& in, Rngs& rng, Masks m,
+                                                 const LanePoints& s, Doubles u,
+                                                 const LaneScales& k) {
+  const Doubles a = angular_step(u, in.cauchy, in.orientation, k);
+  return turned(s, a, unit_direction(rng, m));
+}
+
+// The orientations of an orientation trial for the lanes of m: the scale and the angular step
+// from one draw, then the turn.
+CONDOR_SWEEP_INLINE LanePoints orientation_trial(const Input& in, Rngs& rng, Masks m,
+                                                 const LanePoints& s) {
+  const Words draw = rng.next(m);
+  const LaneScales k = scales_of(draw, in.three_scales);
+  Doubles unused, u;
+  lanes::split_uniforms(draw, unused, u);
+  return trial_orientation(in, rng, m, s, u, k);
+}
+
+// The penalty of the lanes of m (0 in the others): WorkingAreaMask::inside, with the voxel
+// index computed for all lanes at once.
+CONDOR_SWEEP_INLINE Doubles pen(const Input& in, const LanePoints& x, Masks m) {
+  const Doubles zero = lanes::broadcast(0.0);
+  if (in.mask_everywhere) return zero;
+  const double* o = in.mask_origin;
+  const double inv = in.mask_inv_voxel;
+  const Doubles fx = (x.x - o[0]) * inv, fy = (x.y - o[1]) * inv, fz = (x.z - o[2]) * inv;
+  // As in inside(): NaN compares false and lands off the grid.
+  const Masks on = m & (fx >= 0.0) & (fy >= 0.0) & (fz >= 0.0) & (fx < double(in.mask_dims[0])) &
+                   (fy < double(in.mask_dims[1])) & (fz < double(in.mask_dims[2]));
+  const Signed i = __builtin_convertvector(lanes::select(on, fx, zero), Signed);
+  const Signed j = __builtin_convertvector(lanes::select(on, fy, zero), Signed);
+  const Signed k = __builtin_convertvector(lanes::select(on, fz, zero), Signed);
+  const Signed bit =
+      lanes::opaque((k * std::int64_t(in.mask_dims[1]) + j) * std::int64_t(in.mask_dims[0]) + i);
+  Masks inside{};
+  for (int l = 0; l < kWidth; ++l) {
+    const auto b = std::uint64_t(bit[l]);
+    inside[l] = (in.mask_bits[b >> 6] >> (b & 63)) & 1u ? -1 : 0;
+  }
+  return lanes::select(m & ~(on & inside), lanes::broadcast(in.penalty), zero);
+}
+
+// Metropolis for the lanes of m: draws u only for a lane whose energy rises (as the scalar
+// rule), accepts when dE <= 0 or u < exp(-dE / eta). A NaN dE is rejected.
+CONDOR_SWEEP_INLINE Masks accept(const Input& in, Rngs& rng, Masks m, Doubles e_new, Doubles e) {
+  const Doubles de = e_new - e;
+  const Masks rises = m & (de > 0.0);
+  const Doubles u = rng.uniform(rises);
+  const Doubles boltzmann = lanes::exp_nonpositive(-de / in.eta);
+  return m & ((de <= 0.0) | (rises & (u < boltzmann)));
+}
+
+// The cells of one kernel call, one per lane: lane l holds cells[l] for l < count; an idle lane
+// repeats cells[0] and is never written. Each lane's stream is Rng(seed, stream(cell)).
+struct LaneCells {
+  CellIndex cells[kWidth];
+  Masks all, movable;  // lanes in use; those not tethered
+  Rngs rng;
+  LanePoints x, s;
+};
+
+template <class Stream>
+CONDOR_SWEEP_INLINE LaneCells take_cells(const Input& in, const CellIndex* cells, int count,
+                                         std::uint64_t seed, Stream stream) {
+  LaneCells lc;
+  Words streams;
+  for (int l = 0; l < kWidth; ++l) {
+    const CellIndex c = cells[l < count ? l : 0];
+    lc.cells[l] = c;
+    streams[l] = stream(c);
+    lc.all[l] = l < count ? -1 : 0;
+    lc.movable[l] = lc.all[l] & (in.fixed[c] != 0 ? 0 : -1);
+  }
+  lc.rng.seed(seed, streams);
+  load_cells(in, lc.cells, lc.x, lc.s);
+  return lc;
+}
+
+// Visit up to kWidth cells of one colour at once, one per lane, each with its trials in the
+// fixed order position, orientation, both. The cells share no spring, so each lane's result is
+// that of a visit of its cell alone; lanes from `count` on are idle.
+CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int count, Counts& counts) {
+  LaneNeighbourhood nb;
+  LaneCache cur, trial;
+  LaneCells lc = take_cells(in, cells, count, in.seed,
+                            [&](CellIndex c) { return stream_id(in.sweep, std::uint64_t(c)); });
+  const CellIndex* lane_cells = lc.cells;
+  LanePoints &x = lc.x, &s = lc.s;
+  Rngs& rng = lc.rng;
+  const Masks all = lc.all, movable = lc.movable;
+  const Masks fixed = all & ~movable;
+  gather(in, lane_cells, nb);
+  fill_cache(nb, x, cur);
+  Doubles pen_x = pen(in, x, all);
+  Doubles e = energy_from_cache(nb, cur, s, pen_x);
+  const auto tally = [&](int kind, Masks tried, Masks ok) __attribute__((always_inline)) {
+    counts.trials[kind] += std::uint64_t(lanes::count(tried));
+    counts.accepted[kind] += std::uint64_t(lanes::count(ok));
+  };
+
+  // A position trial of the movable lanes, with `turn` also an orientation change (a "both"
+  // trial): one scale for both changes.
+  const auto position_trial = [&](bool turn, int kind) __attribute__((always_inline)) {
+    LaneScales k;
+    const LanePoints x_new = trial_position(in, rng, movable, x, k);
+    LanePoints s_new = s;
+    if (turn) {
+      Doubles unused, u;
+      lanes::split_uniforms(rng.next(movable), unused, u);
+      s_new = trial_orientation(in, rng, movable, s, u, k);
+    }
+    const Doubles pen_new = pen(in, x_new, movable);
+    fill_cache(nb, x_new, trial);
+    const Doubles e_new = energy_from_cache(nb, trial, s_new, pen_new);
+    const Masks ok = accept(in, rng, movable, e_new, e);
+    tally(kind, movable, ok);
+    x = select(ok, x_new, x);
+    s = select(ok, s_new, s);
+    pen_x = lanes::select(ok, pen_new, pen_x);
+    e = lanes::select(ok, e_new, e);
+    // Only the orientation trials, which follow the position trials, read the cache.
+    if (kind == kPosition && in.trials[1] > 0) keep_trial_cache(ok, trial, cur);
+  };
+  for (int t = 0; t < in.trials[0] && lanes::any(movable); ++t) position_trial(false, kPosition);
+  // Orientation trials: a movable cell's own, and a fixed cell's instead of its both trials.
+  for (int t = 0; t < in.trials[1] + in.trials[2]; ++t) {
+    const Masks m = t < in.trials[1] ? all : fixed;
+    if (!lanes::any(m)) break;
+    const LanePoints s_new = orientation_trial(in, rng, m, s);
+    const Doubles e_new = energy_from_cache(nb, cur, s_new, pen_x);
+    const Masks ok = accept(in, rng, m, e_new, e);
+    tally(kOrientation, m, ok);
+    s = select(ok, s_new, s);
+    e = lanes::select(ok, e_new, e);
+  }
+  for (int t = 0; t < in.trials[2] && lanes::any(movable); ++t) position_trial(true, kBoth);
+  x = {lanes::opaque(x.x), lanes::opaque(x.y), lanes::opaque(x.z)};
+  s = {lanes::opaque(s.x), lanes::opaque(s.y), lanes::opaque(s.z)};
+  for (int l = 0; l < count; ++l) {
+    const std::size_t i = 3 * std::size_t(cells[l]);
+    double* row = in.rows + kRowDoubles * std::size_t(cells[l]);
+    row[0] = in.positions[i] = x.x[l];
+    row[1] = in.positions[i + 1] = x.y[l];
+    row[2] = in.positions[i + 2] = x.z[l];
+    row[3] = in.orientations[i] = s.x[l];
+    row[4] = in.orientations[i + 1] = s.y[l];
+    row[5] = in.orientations[i + 2] = s.z[l];
+  }
+}
+
+void visit_cells(const Input& in, const CellIndex* cells, std::size_t count, Counts& counts) {
+  for (std::size_t i = 0; i < count; i += kWidth) {
+    visit(in, cells + i, count - i < std::size_t(kWidth) ? int(count - i) : kWidth, counts);
+  }
+}
+
+CONDOR_SWEEP_INLINE void sample_lanes(const Input& in, const CellIndex* cells, int count,
+                                      std::uint64_t seed, double* out) {
+  LaneNeighbourhood nb;
+  LaneCache cur, trial;
+  LaneCells lc = take_cells(in, cells, count, seed, [](CellIndex c) { return std::uint64_t(c); });
+  const CellIndex* lane_cells = lc.cells;
+  const LanePoints &x = lc.x, &s = lc.s;
+  Rngs& rng = lc.rng;
+  const Masks all = lc.all, movable = lc.movable;
+  gather(in, lane_cells, nb);
+  fill_cache(nb, x, cur);
+  const Doubles pen_x = pen(in, x, all);
+  const Doubles e = energy_from_cache(nb, cur, s, pen_x);
+  const LanePoints s_new = orientation_trial(in, rng, all, s);
+  const Doubles e_ori = energy_from_cache(nb, cur, s_new, pen_x);
+  // The position sample draws a scale of its own, and the both sample pairs that move with the
+  // orientation sample's turn, so its two changes can have different scales (a sweep's both
+  // trial uses one). The samples only set the initial eta (find_initial_eta).
+  LaneScales move_scales;
+  const LanePoints x_new = trial_position(in, rng, movable, x, move_scales);
+  fill_cache(nb, x_new, trial);
+  const Doubles pen_new = pen(in, x_new, movable);
+  const Doubles d_ori = lanes::opaque(e_ori - e);
+  const Doubles d_pos = lanes::opaque(energy_from_cache(nb, trial, s, pen_new) - e);
+  const Doubles d_both = lanes::opaque(energy_from_cache(nb, trial, s_new, pen_new) - e);
+  for (int l = 0; l < count; ++l) {
+    out[3 * l] = d_ori[l];
+    out[3 * l + 1] = d_pos[l];
+    out[3 * l + 2] = d_both[l];
+  }
+}
+
+void sample(const Input& in, const CellIndex* cells, std::size_t count, std::uint64_t seed,
+            double* out) {
+  for (std::size_t i = 0; i < count; i += kWidth) {
+    sample_lanes(in, cells + i, count - i < std::size_t(kWidth) ? int(count - i) : kWidth, seed,
+                 out + 3 * i);
+  }
+}
+
+double energy_change(const Input& in, CellIndex cell, const double* x_new, const double* s_new) {
+  // The cell goes into lane cell mod kWidth and other cells, unmoved, into the other lanes, so that
+  // a lane mixed up anywhere in the kernel shows in the result. The cells need not share a colour:
+  // nothing is written.
+  const int target = int(cell % kWidth);
+  const auto n = std::int64_t(in.cells);
+  LaneNeighbourhood nb;
+  LaneCache cur, trial;
+  LanePoints x0, s0;
+  CellIndex cells[kWidth];
+  for (int l = 0; l < kWidth; ++l) {
+    cells[l] = l == target ? cell : CellIndex((std::int64_t(cell) + 7 * (l + 1)) % n);
+  }
+  load_cells(in, cells, x0, s0);
+  gather(in, cells, nb);
+  LanePoints x1 = x0, s1 = s0;
+  x1.x[target] = x_new[0];
+  x1.y[target] = x_new[1];
+  x1.z[target] = x_new[2];
+  s1.x[target] = s_new[0];
+  s1.y[target] = s_new[1];
+  s1.z[target] = s_new[2];
+  const Masks all = all_lanes();
+  fill_cache(nb, x0, cur);
+  const Doubles pen0 = pen(in, x0, all);
+  const Doubles e0 = energy_from_cache(nb, cur, s0, pen0);
+  const bool same_position =
+      x_new[0] == x0.x[target] && x_new[1] == x0.y[target] && x_new[2] == x0.z[target];
+  if (same_position) return lanes::opaque(energy_from_cache(nb, cur, s1, pen0) - e0)[target];
+  fill_cache(nb, x1, trial);
+  return lanes::opaque(energy_from_cache(nb, trial, s1, pen(in, x1, all)) - e0)[target];
+}
+
+// dE/dx_i and the tangent part of dE/ds_i of kWidth cells, one per lane: relaxer.cpp's
+// gradient_of_cells with the same operations in the same order per spring and the same slot-order
+// sums, so the result is bit-identical to it (the two padding slots it also sums add exact zeros
+// to sums that start at +0).
+CONDOR_SWEEP_INLINE void gradient_lanes(const Input& in, const CellIndex* cells, int count,
+                                        double* grad_x, double* grad_s) {
+  LanePoints p, q;
+  load_cells(in, cells, p, q);
+  const CellIndex* neighbour[kWidth];
+  Words bits;
+  for (int l = 0; l < kWidth; ++l) {
+    neighbour[l] = in.neighbour + std::size_t(cells[l]) * kSlotStride;
+    bits[l] = in.kind_bits[cells[l]];
+  }
+  const double full_k[3] = {2.0 * in.half_k[0], 2.0 * in.half_k[1], 0.0};
+  const double uniform_d[3] = {in.uniform_delta, in.uniform_delta, 0.0};
+  const Words one = lanes::broadcast_word(1);
+  const Doubles zero = lanes::broadcast(0.0);
+  Doubles gx = zero, gy = zero, gz = zero, hx = zero, hy = zero, hz = zero;
+  for (int n = 0; n < kSlots; ++n) {
+    const double* row[kWidth];
+    for (int l = 0; l < kWidth; ++l) row[l] = in.rows + kRowDoubles * std::size_t(neighbour[l][n]);
+    Doubles column[6];
+    transpose_rows(row, column);
+    const Masks nearest = ((bits >> n) & one) != 0;
+    const Masks next_nearest = ((bits >> (32 + n)) & one) != 0;
+    const Doubles k = by_kind(nearest, next_nearest, full_k);
+    const Doubles l0 = by_kind(nearest, next_nearest, in.rest_length);
+    Doubles d = by_kind(nearest, next_nearest, uniform_d);
+    if (in.delta != nullptr) {
+      for (int l = 0; l < kWidth; ++l) d[l] = in.delta[std::size_t(cells[l]) * kSlotStride + n];
+    }
+    const Doubles &sx = column[3], &sy = column[4], &sz = column[5];
+    const Doubles lx = column[0] - p.x, ly = column[1] - p.y, lz = column[2] - p.z;
+    const Doubles len = lane_sqrt(lx * lx + ly * ly + lz * lz);
+    const Doubles inv = 1.0 / (len + kTinyLength);
+    const Doubles ux = lx * inv, uy = ly * inv, uz = lz * inv;  // l^
+    const Doubles ci = ux * q.x + uy * q.y + uz * q.z;
+    const Doubles cj = ux * sx + uy * sy + uz * sz;
+    const Doubles res = len - l0 * (1.0 - 0.5 * d * (2.0 - ci * ci - cj * cj));
+    const Doubles kr = k * res;
+    const Doubles a = l0 * d;
+    const Doubles b = a * inv;
+    // dE/dx_j = -dE/dx_i = k r (l^ - l0 Delta / |l| (c_i (s_i - c_i l^) + c_j (s_j - c_j l^)))
+    gx -= kr * (ux - b * (ci * (q.x - ci * ux) + cj * (sx - cj * ux)));
+    gy -= kr * (uy - b * (ci * (q.y - ci * uy) + cj * (sy - cj * uy)));
+    gz -= kr * (uz - b * (ci * (q.z - ci * uz) + cj * (sz - cj * uz)));
+    // dE/ds_i = -k r l0 Delta c_i l^
+    const Doubles w = kr * a * ci;
+    hx -= w * ux;
+    hy -= w * uy;
+    hz -= w * uz;
+  }
+  const Doubles t = hx * q.x + hy * q.y + hz * q.z;  // tangent to the sphere at s_i
+  const Doubles out[6] = {lanes::opaque(gx),           lanes::opaque(gy),
+                          lanes::opaque(gz),           lanes::opaque(hx - t * q.x),
+                          lanes::opaque(hy - t * q.y), lanes::opaque(hz - t * q.z)};
+  for (int l = 0; l < count; ++l) {
+    double* gxc = grad_x + 3 * std::size_t(cells[l]);
+    double* gsc = grad_s + 3 * std::size_t(cells[l]);
+    for (int a = 0; a < 3; ++a) {
+      gxc[a] = out[a][l];
+      gsc[a] = out[3 + a][l];
+    }
+  }
+}
+
+void gradient(const Input& in, CellIndex lo, CellIndex hi, double* grad_x, double* grad_s) {
+  for (CellIndex c = lo; c < hi; c += kWidth) {
+    const int count = hi - c < kWidth ? int(hi - c) : kWidth;
+    CellIndex cells[kWidth];
+    for (int l = 0; l < kWidth; ++l) cells[l] = c + (l < count ? l : 0);
+    gradient_lanes(in, cells, count, grad_x, grad_s);
+  }
+}
+
+}  // namespace
+
+extern const Entry CONDOR_KERNEL_ENTRY;
+const Entry CONDOR_KERNEL_ENTRY = {CONDOR_STRINGIFY(CONDOR_LANES_ISA), visit_cells, sample,
+                                   energy_change, gradient};
+
+}  // namespace condor::sweep_kernel
