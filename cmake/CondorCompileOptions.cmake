@@ -21,7 +21,10 @@ target_compile_options(condor_opt INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-
 # errno.
 target_compile_options(condor_opt INTERFACE -ffp-contract=off -fno-math-errno)
 if(CONDOR_NATIVE)
-  target_compile_options(condor_opt INTERFACE -march=native)
+  # Not for the sweep kernel's objects, which set their own -march (core/CMakeLists.txt):
+  # -march=native after it would turn the AVX2 and baseline kernels into native ones too.
+  target_compile_options(condor_opt INTERFACE
+    $<$<NOT:$<BOOL:$<TARGET_PROPERTY:CONDOR_KERNEL_ISA>>>:-march=native>)
 endif()
 if(CONDOR_SANITIZE)
   target_compile_options(condor_opt INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer

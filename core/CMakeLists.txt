@@ -25,9 +25,6 @@ target_link_libraries(condor_core
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE condor::warnings condor::opt)
 target_compile_features(condor_core PUBLIC cxx_std_20)
-# The sweep kernel's and the relaxer's sqrt never see a negative argument; without errno the
-# compiler may vectorise them (results are unchanged: IEEE sqrt is exact-rounded either way).
-set_source_files_properties(sweep.cpp relaxer.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # The sweep's lane kernel, one object per instruction set, each compiled with its own -march
 # (core/sweep_kernel.h says why not target clones); sweep.cpp picks one at run time.
@@ -39,7 +36,7 @@ function(condor_sweep_kernel isa entry)
   target_compile_options(${name} PRIVATE ${ARGN})
   target_compile_features(${name} PRIVATE cxx_std_20)
   target_link_libraries(${name} PRIVATE condor::warnings condor::opt)
-  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON CONDOR_KERNEL_ISA ${isa})
   target_sources(condor_core PRIVATE $<TARGET_OBJECTS:${name}>)
 endfunction()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

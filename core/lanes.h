@@ -35,7 +35,7 @@ inline namespace CONDOR_LANES_ISA {
 /// mix.
 #if defined(__AVX512F__)
 #define CONDOR_LANES_WIDTH 8
-#elif defined(__AVX__)
+#elif defined(__AVX2__)
 #define CONDOR_LANES_WIDTH 4
 #else
 #define CONDOR_LANES_WIDTH 2

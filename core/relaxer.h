@@ -32,9 +32,10 @@ struct RelaxResult {
 };
 
 /// The analytic gradient of energy_gradient (core/energy.h): dE/dx_i and dE/ds_i projected on
-/// the sphere, #cells by 3 each, resized; equal to it to rounding (1e-12 relative). Evaluated per
-/// cell on its gathered neighbourhood in flat arrays so that the loop over its 18 springs
-/// vectorises (FIRE spends nearly all its time here). Same result for any thread count.
+/// the sphere, #cells by 3 each, resized; equal to it to rounding (1e-12 relative). Evaluated by
+/// the lane kernel, a vector of cells at a time from their packed rows (kernel_energy_gradient,
+/// core/sweep.h; FIRE spends most of its time here). Same result for any thread count and
+/// instruction set.
 void fast_energy_gradient(const Model& model, const State& state, Points& grad_positions,
                           Points& grad_orientations);
 /// The same on a slot table made once (make_slot_table(model.lattice)), as relax does.

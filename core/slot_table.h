@@ -17,7 +17,7 @@
 
 namespace condor {
 
-/// Slots per cell: 18 springs padded to 20 (5 AVX2 vectors of doubles, or 10 SSE2 pairs).
+/// Slots per cell: 18 springs padded to 20 (the lane kernel reads the first 18).
 inline constexpr int kSlotsPadded = 20;
 static_assert(kSlotsPadded <= 32, "SlotTable::kind_bits holds 32 slots per kind");
 
@@ -31,7 +31,7 @@ struct SlotTable {
   std::vector<std::uint8_t> kind;  ///< #cells * kSlotsPadded: kSlotNearest, ..., kSlotEmpty
   /// Per cell, the kinds as bits: bit q is set when slot q is a nearest-neighbour spring, bit
   /// 32 + q when it is a next-nearest one (neither: padding). One word per cell lets the lane
-  /// kernel form a slot's kind masks for eight cells with a shift.
+  /// kernel form a slot's kind masks for a vector of cells with a shift.
   std::vector<std::uint64_t> kind_bits;
   /// Delta_ij per slot, #cells * kSlotsPadded (0 in padding); empty when every spring has
   /// uniform_delta.

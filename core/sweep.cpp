@@ -162,13 +162,23 @@ const kernel::Entry* kernel_named(const std::string& isa) {
                      ")");
 }
 
-// The kernel in use: CONDOR_SWEEP_ISA if set, else the widest this CPU runs.
-std::atomic<const kernel::Entry*>& current_kernel() {
-  static std::atomic<const kernel::Entry*> current{[] {
-    const char* env = std::getenv("CONDOR_SWEEP_ISA");
-    return env != nullptr && *env != '\0' ? kernel_named(env) : runnable_kernels().front();
-  }()};
-  return current;
+// The kernel in use, once chosen: by use_sweep_kernel, else on first use from CONDOR_SWEEP_ISA,
+// else the widest this CPU runs.
+std::atomic<const kernel::Entry*> g_kernel{nullptr};
+
+const kernel::Entry& kernel_in_use() {
+  if (const kernel::Entry* k = g_kernel.load()) return *k;
+  const kernel::Entry* picked = runnable_kernels().front();
+  if (const char* env = std::getenv("CONDOR_SWEEP_ISA"); env != nullptr && *env != '\0') {
+    try {
+      picked = kernel_named(env);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string("environment CONDOR_SWEEP_ISA: ") + e.what());
+    }
+  }
+  const kernel::Entry* expected = nullptr;
+  g_kernel.compare_exchange_strong(expected, picked);  // a concurrent first use picks the same
+  return *g_kernel.load();
 }
 
 // The slot-table fields of a kernel's input.
@@ -195,7 +205,12 @@ kernel::Input kernel_input(const AnnealPlan& plan, const SweepParams& p, double*
   kernel::Input in = slot_input(plan.slots);
   in.fixed = m.lattice.fixed.data();
   in.mask_everywhere = mask.is_everywhere();
-  in.mask_bits = mask.is_everywhere() ? nullptr : mask.voxel_words();
+  // An empty grid (a default-constructed mask) has no words; the kernel reads word 0 for lanes
+  // off the grid, so give it a zero word: every cell is outside, as inside() says.
+  static const std::uint64_t kNoVoxels = 0;
+  in.mask_bits = mask.is_everywhere() ? nullptr
+                 : mask.bytes() == 0  ? &kNoVoxels
+                                      : mask.voxel_words();
   for (int a = 0; a < 3; ++a) {
     in.mask_origin[a] = mask.origin()[a];
     in.mask_dims[a] = std::uint64_t(mask.dims(a));
@@ -296,7 +311,7 @@ SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params
 SweepStats sweep(const AnnealPlan& plan, State& state, const SweepParams& params,
                  SweepWorkspace& workspace) {
   check_params(params);
-  const kernel::Entry& k = *current_kernel().load();
+  const kernel::Entry& k = kernel_in_use();
   kernel::Input in = kernel_input(plan, params, packed_rows(state, workspace));
   in.positions = state.positions.data();
   in.orientations = state.orientations.data();
@@ -397,7 +412,7 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
   samples = std::min(samples, n);
   SweepWorkspace workspace;
   const kernel::Input in = kernel_input(plan, params, packed_rows(state, workspace));
-  const kernel::Entry& k = *current_kernel().load();
+  const kernel::Entry& k = kernel_in_use();
   std::vector<Index> cells(samples);
   for (std::size_t i = 0; i < samples; ++i) cells[i] = Index(i * n / samples);
   std::vector<double> changes(3 * samples);
@@ -417,7 +432,7 @@ double kernel_energy_change(const AnnealPlan& plan, const State& state, Index ce
                             const Vec3& s) {
   SweepWorkspace workspace;
   const kernel::Input in = kernel_input(plan, SweepParams{}, packed_rows(state, workspace));
-  return current_kernel().load()->energy_change(in, cell, x.data(), s.data());
+  return kernel_in_use().energy_change(in, cell, x.data(), s.data());
 }
 
 void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
@@ -428,7 +443,7 @@ void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWor
   grad_s.resize(n, 3);
   kernel::Input in = slot_input(slots);
   in.rows = packed_rows(state, workspace);
-  const kernel::Entry& k = *current_kernel().load();
+  const kernel::Entry& k = kernel_in_use();
   tbb::parallel_for(tbb::blocked_range<Index>(0, n, 512), [&](const tbb::blocked_range<Index>& r) {
     k.gradient(in, r.begin(), r.end(), grad_x.data(), grad_s.data());
   });
@@ -441,11 +456,11 @@ std::vector<std::string> runnable_sweep_kernels() {
 }
 
 std::string sweep_kernel_in_use() {
-  return current_kernel().load()->isa;
+  return kernel_in_use().isa;
 }
 
 void use_sweep_kernel(const std::string& isa) {
-  current_kernel().store(kernel_named(isa));
+  g_kernel.store(kernel_named(isa));
 }
 
 }  // namespace condor

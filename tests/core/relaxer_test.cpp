@@ -26,6 +26,52 @@ Eigen::Matrix3d affine_part(const Points& from, const Points& to) {
   return B.topRows(3).transpose();
 }
 
+// The gradient as plain scalar code per cell, springs in slot order, then sums in slot order: the
+// formula the lane kernel must reproduce bit for bit (it was the relaxer's own code before the
+// sixth pass, docs/annealing.md). With the build's -ffp-contract=off every operation rounds once.
+void scalar_gradient(const SlotTable& T, const State& state, Points& grad_x, Points& grad_s) {
+  const auto n = Index(T.kind_bits.size());
+  grad_x.resize(n, 3);
+  grad_s.resize(n, 3);
+  const double* P = state.positions.data();
+  const double* S = state.orientations.data();
+  const double full_k[3] = {2.0 * T.half_k[0], 2.0 * T.half_k[1], 0.0};
+  for (Index c = 0; c < n; ++c) {
+    const std::size_t base = std::size_t(c) * kSlotsPadded;
+    const double px = P[3 * c], py = P[3 * c + 1], pz = P[3 * c + 2];
+    const double qx = S[3 * c], qy = S[3 * c + 1], qz = S[3 * c + 2];
+    double gx = 0, gy = 0, gz = 0, hx = 0, hy = 0, hz = 0;
+    for (int q = 0; q < kSlotsPadded; ++q) {
+      const auto j = std::size_t(T.neighbour[base + std::size_t(q)]);
+      const int kq = T.kind[base + std::size_t(q)];
+      const double k = full_k[kq], l0 = T.rest_length[kq];
+      const double d =
+          T.uniform() ? (kq == kSlotEmpty ? 0.0 : T.uniform_delta) : T.delta[base + std::size_t(q)];
+      const double lx = P[3 * j] - px, ly = P[3 * j + 1] - py, lz = P[3 * j + 2] - pz;
+      const double sx = S[3 * j], sy = S[3 * j + 1], sz = S[3 * j + 2];
+      const double len = std::sqrt(lx * lx + ly * ly + lz * lz);
+      const double inv = 1.0 / (len + 1e-300);
+      const double ux = lx * inv, uy = ly * inv, uz = lz * inv;
+      const double ci = ux * qx + uy * qy + uz * qz;
+      const double cj = ux * sx + uy * sy + uz * sz;
+      const double res = len - l0 * (1.0 - 0.5 * d * (2.0 - ci * ci - cj * cj));
+      const double kr = k * res;
+      const double a = l0 * d;
+      const double b = a * inv;
+      gx -= kr * (ux - b * (ci * (qx - ci * ux) + cj * (sx - cj * ux)));
+      gy -= kr * (uy - b * (ci * (qy - ci * uy) + cj * (sy - cj * uy)));
+      gz -= kr * (uz - b * (ci * (qz - ci * uz) + cj * (sz - cj * uz)));
+      const double w = kr * a * ci;
+      hx -= w * ux;
+      hy -= w * uy;
+      hz -= w * uz;
+    }
+    const double t = hx * qx + hy * qy + hz * qz;
+    grad_x.row(c) = Vec3(gx, gy, gz).transpose();
+    grad_s.row(c) = Vec3(hx - t * qx, hy - t * qy, hz - t * qz).transpose();
+  }
+}
+
 TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
   // Same formula as add_spring_gradient, other operation order: agreement to 1e-12 of the largest
   // gradient component, on a perturbed pillar mold (bulk, surface and tethered cells).
@@ -50,6 +96,10 @@ TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
   const double scale_x = gx.cwiseAbs().maxCoeff(), scale_s = gs.cwiseAbs().maxCoeff();
   EXPECT_LT((fx - gx).cwiseAbs().maxCoeff(), 1e-12 * scale_x);
   EXPECT_LT((fs - gs).cwiseAbs().maxCoeff(), 1e-12 * scale_s);
+  // And bit for bit the plain scalar formula, which the lane kernel reproduces.
+  Points rx, rs;
+  scalar_gradient(make_slot_table(m.lattice), s, rx, rs);
+  EXPECT_TRUE(fx == rx && fs == rs) << "uniform Delta";
   // Uneven Delta (per-slot Delta in the slot table, core/slot_table.h).
   Eigen::VectorXd cell_delta(s.positions.rows());
   for (Eigen::Index c = 0; c < cell_delta.size(); ++c) cell_delta(c) = 0.2 + 0.7 * rng.uniform();
@@ -58,6 +108,8 @@ TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
   fast_energy_gradient(m, s, fx, fs);
   EXPECT_LT((fx - gx).cwiseAbs().maxCoeff(), 1e-12 * gx.cwiseAbs().maxCoeff());
   EXPECT_LT((fs - gs).cwiseAbs().maxCoeff(), 1e-12 * gs.cwiseAbs().maxCoeff());
+  scalar_gradient(make_slot_table(m.lattice), s, rx, rs);
+  EXPECT_TRUE(fx == rx && fs == rs) << "Delta per slot";
 }
 
 TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {

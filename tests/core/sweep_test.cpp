@@ -269,19 +269,29 @@ TEST_F(SweepOnPillarBox, ResultDoesNotDependOnWhichCellsShareAVector) {
 TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
   // Every kernel this CPU can run (AVX-512, AVX2, baseline SSE2) must give the same state, the
   // same acceptance counts, the same initial-eta samples, the same energy changes and the same
-  // gradient, with a uniform Delta and with Delta per spring. This project's machines run all three.
+  // gradient: with a uniform Delta and with Delta per spring, and with Cauchy proposals (capped,
+  // three scales, trials 1/2/1) and step proposals (uncapped, one scale, `fast`'s 1/3/0, ranges
+  // that push cells out of the working area). This project's machines run all three.
   const std::vector<std::string> isas = runnable_sweep_kernels();
   ASSERT_FALSE(isas.empty());
   EXPECT_EQ(isas.back(), "baseline");
-  EXPECT_EQ(sweep_kernel_in_use(), isas.front()) << "the widest kernel is the default";
+  if (isas.size() < 2) GTEST_SKIP() << "this CPU runs only the baseline kernel";
+  const std::string before = sweep_kernel_in_use();
   Model varied = model;
   for (std::size_t sp = 0; sp < varied.lattice.delta.size(); ++sp) {
     varied.lattice.delta[sp] = 0.5 + 0.15 * double(sp % 3);
   }
-  SweepParams p;
-  p.eta = 50.0;
-  p.position_range = 5.0;
-  p.max_position_step = 4.0;
+  SweepParams cauchy;
+  cauchy.eta = 50.0;
+  cauchy.position_range = 5.0;
+  cauchy.max_position_step = 4.0;
+  SweepParams step;
+  step.eta = 200.0;
+  step.proposal = Proposal::step;
+  step.three_scales = false;
+  step.position_range = 60.0;
+  step.orientation_range = 1.0;
+  step.trials = {1, 3, 0};
   struct Result {
     State state;
     std::vector<std::uint64_t> accepted;
@@ -290,42 +300,47 @@ TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
     Points grad_x, grad_s;
   };
   for (const Model* m : {&model, &varied}) {
-    const AnnealPlan plan = make_anneal_plan(*m);
-    ASSERT_EQ(plan.slots.uniform(), m == &model);
-    std::vector<Result> results;
-    for (const std::string& isa : isas) {
-      use_sweep_kernel(isa);
-      Result r{cast_state(m->lattice, 6), {}, {}, 0.0, {}, {}};
-      SweepParams q = p;
-      for (int k = 0; k < 3; ++k, ++q.sweep) {
-        const SweepStats st = sweep(plan, r.state, q);
-        r.accepted.insert(r.accepted.end(), st.accepted.begin(), st.accepted.end());
+    for (const SweepParams* p : {&cauchy, &step}) {
+      const AnnealPlan plan = make_anneal_plan(*m);
+      ASSERT_EQ(plan.slots.uniform(), m == &model);
+      std::vector<Result> results;
+      for (const std::string& isa : isas) {
+        use_sweep_kernel(isa);
+        Result r{cast_state(m->lattice, 6), {}, {}, 0.0, {}, {}};
+        SweepParams q = *p;
+        for (int k = 0; k < 3; ++k, ++q.sweep) {
+          const SweepStats st = sweep(plan, r.state, q);
+          r.accepted.insert(r.accepted.end(), st.accepted.begin(), st.accepted.end());
+        }
+        r.samples = sample_energy_changes(plan, r.state, q, 53);
+        const Index cell = Index(m->lattice.cells() / 2);
+        const Vec3 x = r.state.positions.row(cell).transpose() + Vec3(0.3, -0.2, 0.1);
+        r.change = kernel_energy_change(plan, r.state, cell, x, Vec3(0.0, 0.6, 0.8));
+        SweepWorkspace w;
+        kernel_energy_gradient(plan.slots, r.state, w, r.grad_x, r.grad_s);
+        results.push_back(std::move(r));
       }
-      r.samples = sample_energy_changes(plan, r.state, q, 50);
-      const Index cell = Index(m->lattice.cells() / 2);
-      const Vec3 x = r.state.positions.row(cell).transpose() + Vec3(0.3, -0.2, 0.1);
-      r.change = kernel_energy_change(plan, r.state, cell, x, Vec3(0.0, 0.6, 0.8));
-      SweepWorkspace w;
-      kernel_energy_gradient(plan.slots, r.state, w, r.grad_x, r.grad_s);
-      results.push_back(std::move(r));
+      use_sweep_kernel(before);
+      for (std::size_t i = 1; i < results.size(); ++i) {
+        SCOPED_TRACE(isas[i] + " against " + isas[0] +
+                     (m == &model ? ", uniform Delta" : ", Delta per spring") +
+                     (p == &cauchy ? ", Cauchy" : ", step"));
+        EXPECT_TRUE(results[i].state.positions == results[0].state.positions);
+        EXPECT_TRUE(results[i].state.orientations == results[0].state.orientations);
+        EXPECT_EQ(results[i].accepted, results[0].accepted);
+        EXPECT_EQ(results[i].samples, results[0].samples);
+        EXPECT_EQ(results[i].change, results[0].change);
+        EXPECT_TRUE(results[i].grad_x == results[0].grad_x);
+        EXPECT_TRUE(results[i].grad_s == results[0].grad_s);
+      }
+      EXPECT_FALSE(results[0].state.positions == cast_state(m->lattice, 6).positions);
     }
-    use_sweep_kernel(isas.front());
-    for (std::size_t i = 1; i < results.size(); ++i) {
-      SCOPED_TRACE(isas[i] + " against " + isas[0] +
-                   (m == &model ? ", uniform Delta" : ", Delta per spring"));
-      EXPECT_TRUE(results[i].state.positions == results[0].state.positions);
-      EXPECT_TRUE(results[i].state.orientations == results[0].state.orientations);
-      EXPECT_EQ(results[i].accepted, results[0].accepted);
-      EXPECT_EQ(results[i].samples, results[0].samples);
-      EXPECT_EQ(results[i].change, results[0].change);
-      EXPECT_TRUE(results[i].grad_x == results[0].grad_x);
-      EXPECT_TRUE(results[i].grad_s == results[0].grad_s);
-    }
-    EXPECT_FALSE(results[0].state.positions == cast_state(m->lattice, 6).positions);
   }
+  EXPECT_EQ(sweep_kernel_in_use(), before) << "the test leaves the kernel it found";
 }
 
-TEST(SweepKernel, AnUnknownOrUnrunnableInstructionSetIsRefusedByName) {
+TEST(SweepKernel, AnUnknownInstructionSetIsRefusedByName) {
+  const std::string before = sweep_kernel_in_use();
   try {
     use_sweep_kernel("avx1024");
     FAIL() << "no throw";
@@ -333,7 +348,24 @@ TEST(SweepKernel, AnUnknownOrUnrunnableInstructionSetIsRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("'avx1024'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(sweep_kernel_in_use(), runnable_sweep_kernels().front()) << "unchanged by the refusal";
+  EXPECT_EQ(sweep_kernel_in_use(), before) << "unchanged by the refusal";
+}
+
+TEST(SweepKernel, AModelWithAnEmptyMaskChargesEveryCellThePenalty) {
+  // A default-constructed WorkingAreaMask has no voxels: every point is outside. The kernel
+  // reads a voxel word even for lanes off the grid, so this must not read out of bounds.
+  Model m = make_model(testing::small_box(100.0, 3, 3, 3), testing::params(100.0, 0.5));
+  m.working_area = WorkingAreaMask{};
+  ASSERT_FALSE(m.working_area.inside(Vec3(0.0, 0.0, 0.0)));
+  const AnnealPlan plan = make_anneal_plan(m);
+  State s = cast_state(m.lattice, 2);
+  const Index cell = 5;
+  EXPECT_EQ(kernel_energy_change(plan, s, cell, s.positions.row(cell).transpose(),
+                                 s.orientations.row(cell).transpose()),
+            0.0);
+  SweepParams p;
+  p.eta = 10.0;
+  EXPECT_GT(sweep(plan, s, p).total_trials(), 0u);
 }
 
 TEST_F(SweepOnPillarBox, BitIdenticalForOneAndTwoThreads) {
