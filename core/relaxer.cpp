@@ -29,7 +29,6 @@ constexpr double kDtMax = 0.3;
 // Fixed chunks, summed in order: reductions do not depend on the thread count.
 constexpr Index kChunk = 4096;
 
-
 }  // namespace
 
 void fast_energy_gradient(const SlotTable& slots, const State& state, Points& grad_x,
@@ -85,8 +84,8 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
                        std::to_string(slots.neighbour.size() / kSlotsPadded) +
                        " cells, the lattice " + std::to_string(L.cells()));
   }
-  Points gx(n, 3), gs(n, 3);                                // dE/dx, dE/ds (tangent)
-  SweepWorkspace workspace;  // the gradient kernel's packed rows, reused by every step
+  Points gx(n, 3), gs(n, 3);  // dE/dx, dE/ds (tangent)
+  SweepWorkspace workspace;   // the gradient kernel's packed rows, reused by every step
   Points vx = Points::Zero(n, 3), vu = Points::Zero(n, 3);  // velocities of x and u = l0 s
   const Index chunks = (n + kChunk - 1) / kChunk;
   std::vector<Sums> partial(static_cast<std::size_t>(chunks));

@@ -55,10 +55,13 @@ inline double variate(Rng& rng, Proposal p) {
   return rng.uniform() - 0.5;
 }
 
+// The paper's three proposal scales: ranges r, r/10 and r/100, equally likely.
+constexpr double kScales[3] = {1.0, 0.1, 0.01};
+
 inline double pick_scale(Rng& rng, bool three_scales) {
-  if (!three_scales) return 1.0;
+  if (!three_scales) return kScales[0];
   const std::uint64_t k = ((rng.next_u64() >> 32) * 3) >> 32;  // 0, 1, 2 equally likely
-  return k == 0 ? 1.0 : (k == 1 ? 0.1 : 0.01);
+  return kScales[k];
 }
 
 // One component of a position change, redrawn while beyond `cap` (0 = no cap). The loop ends
@@ -117,9 +120,8 @@ double* packed_rows(const State& state, SweepWorkspace& w) {
 // Lane ranges for the three scales {r, r/10, r/100} (or r alone) of one move kind.
 kernel::ScaledRanges scaled_ranges(double range, double cap) {
   kernel::ScaledRanges s{};
-  const double scale[3] = {1.0, 0.1, 0.01};
   for (int k = 0; k < 3; ++k) {
-    s.range[k] = scale[k] * range;
+    s.range[k] = kScales[k] * range;
     const bool capped = cap > 0.0 && s.range[k] > 0.0;
     s.cauchy_fraction[k] = capped ? 2.0 / std::numbers::pi * std::atan(cap / s.range[k]) : 1.0;
     s.step_half[k] = capped ? std::min(cap, 0.5 * s.range[k]) : 0.5 * s.range[k];

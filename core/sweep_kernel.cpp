@@ -250,8 +250,8 @@ CONDOR_SWEEP_INLINE void keep_trial_cache(Masks m, const LaneCache& __restrict t
   }
 }
 
-// The proposals of core/sweep.h, a vector of lanes at a time, each lane from its own stream. They are
-// drawn by inverse CDF rather than by rejection, so no lane waits for another: a position
+// The proposals of core/sweep.h, a vector of lanes at a time, each lane from its own stream. They
+// are drawn by inverse CDF rather than by rejection, so no lane waits for another: a position
 // component is r tan(pi (u - 1/2)) (Cauchy) or r (u - 1/2) (step), truncated to |d| <= cap by
 // drawing u from the matching sub-interval (the same distribution as redrawing beyond the cap).
 

@@ -150,6 +150,11 @@ TEST(Lanes, SplitUniformsAreSymmetricAboutOneHalf) {
   split_uniforms(broadcast_word(~0ULL), high, low);
   EXPECT_EQ(low[0], 1.0 - 0x1.0p-33);
   EXPECT_EQ(high[0] - 0.5, -(0x1.0p-33 - 0.5)) << "the grid is symmetric about 1/2";
+  // Complementary halves land symmetrically about 1/2, so u - 1/2 is odd in the draw.
+  for (const std::uint64_t w : {0xffffffffULL, 0xffffffff00000000ULL, 0x12345678edcba987ULL}) {
+    split_uniforms(broadcast_word(w), high, low);
+    EXPECT_EQ(high[0] - 0.5, -(low[0] - 0.5)) << std::hex << w;
+  }
 }
 
 TEST(Lanes, SelectAnyAndCount) {
