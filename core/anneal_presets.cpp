@@ -14,29 +14,39 @@ AnnealPreset make_fast() {
   AnnealPreset p;
   p.name = "fast";
   p.description =
-      "design screening: one exponential anneal of 300 sweeps on all cores, then FIRE "
+      "design screening: one exponential anneal of 300 sweeps on all cores, then L-BFGS "
       "relaxation; from 20,000 cells on, solved first on lattices of twice the spacing (the "
-      "coarsest annealed three times, lowest kept) and refined by a short cool anneal and FIRE";
+      "coarsest annealed three times, lowest kept) and refined by a short cool anneal and "
+      "L-BFGS";
   AnnealRun r;
   // Measured on the 12k-cell pillar mold (docs/annealing.md): a hot anneal of the cast gel, then
-  // FIRE, beats relaxing first and annealing the contracted gel (the orientation pattern freezes
-  // in a worse basin). Cauchy proposals end lower still at Delta = 0.8, but their long jumps let
-  // cells pass their neighbours and the short anneal leaves the lattice tangled (E > 0 at
+  // a relaxation, beats relaxing first and annealing the contracted gel (the orientation pattern
+  // freezes in a worse basin). Cauchy proposals end lower still at Delta = 0.8, but their long
+  // jumps let cells pass their neighbours and the short anneal leaves the lattice tangled (E > 0 at
   // Delta = 0), so `fast` uses step proposals.
   r.schedule = {ScheduleKind::exponential, 300, 1e-3};
   r.proposal = Proposal::step;
   r.range_mode = RangeMode::variable;
   r.initial_acceptance = 0.8;
   r.trials = {1, 3, 0};
-  r.stop_position_range = 0.0;  // end with the schedule; FIRE does the rest
+  r.stop_position_range = 0.0;  // end with the schedule; the relaxation does the rest
   r.stop_orientation_range = 0.0;
   p.runs = {r};
   p.relax = true;
-  p.relax_options.max_iterations = 4000;
+  // L-BFGS, not FIRE: on the 60k-cell pillar mold FIRE's 4000 steps stopped 0.5-1.7% above the
+  // energies L-BFGS reaches in 1200-1400 iterations (seeds 1-3), and the seeds' spread fell from
+  // 1.3% to 0.2% (docs/annealing.md, "Seventh pass"). Four curvature pairs: eight gave no lower
+  // energies and cost more per iteration.
+  p.relax_options.method = RelaxMethod::lbfgs;
+  p.relax_options.lbfgs_history = 4;
+  // At 60k cells the energy test stops it after 1200-1400 iterations; the cap only binds on
+  // large lattices, where an L-BFGS iteration costs ~1.7 FIRE steps: 3000 keeps 1M cells within
+  // 10 minutes.
+  p.relax_options.max_iterations = 3000;
   p.relax_options.force_tolerance = 1e-5;
   // Multilevel start: FIRE alone was still lowering the energy of the 60k-cell pillar mold after
   // 4000 steps (docs/annealing.md). From the interpolated coarse solution a short, cool anneal
-  // finds the fine orientation pattern and FIRE only has short-wavelength work left.
+  // finds the fine orientation pattern and the relaxation only has short-wavelength work left.
   p.relax_options.energy_tolerance = 1e-4;
   p.multilevel_min_cells = 20000;
   AnnealRun refine = r;
@@ -90,9 +100,9 @@ AnnealPreset make_thorough() {
   p.name = "thorough";
   p.description =
       "reference quality: three slow exponential anneals with different seeds (step "
-      "proposals), each FIRE-relaxed to a tight tolerance, lowest kept; from 20,000 cells on "
-      "these solve the coarsest of the lattices of twice the spacing and each finer level is "
-      "refined by two cool anneals of 500 sweeps and FIRE";
+      "proposals), each relaxed by L-BFGS to a tight tolerance, lowest kept; from 20,000 cells "
+      "on these solve the coarsest of the lattices of twice the spacing and each finer level is "
+      "refined by two cool anneals of 500 sweeps and L-BFGS";
   AnnealRun r;
   r.schedule = {ScheduleKind::exponential, 1500, 1e-5};
   // Step proposals, as `fast`: with the bounded Lorentzian (cap l0/4) the anneal tangled the
@@ -106,13 +116,17 @@ AnnealPreset make_thorough() {
   r.stop_orientation_range = 0.0;
   p.runs = {r, r, r};
   p.relax = true;
+  // L-BFGS as `fast`, with more pairs, more iterations and a tolerance 100 times tighter.
+  p.relax_options.method = RelaxMethod::lbfgs;
+  p.relax_options.lbfgs_history = 8;
   p.relax_options.max_iterations = 20000;
   p.relax_options.force_tolerance = 1e-7;
+  p.relax_options.energy_tolerance = 1e-6;
   // From 20,000 cells on, the multilevel start of `fast` with slower anneals: `fast`'s start
   // found basins 1.7-2.9% below three single-level anneals of 1500 sweeps on the 60k-cell pillar
   // mold (docs/annealing.md, "Fifth pass"), so a single-level reference was the weaker one. The
   // coarsest level gets the three slow anneals, each finer level two cool anneals of 500 sweeps
-  // from the interpolated solution (lowest kept), and every level FIRE to the tight tolerance.
+  // from the interpolated solution (lowest kept), and every level L-BFGS to the tight tolerance.
   p.multilevel_min_cells = 20000;
   AnnealRun refine = r;
   refine.schedule = {ScheduleKind::exponential, 500, 1e-5};

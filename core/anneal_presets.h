@@ -1,7 +1,7 @@
 #pragma once
 // The ground-state recipes behind `--preset` (docs/annealing.md gives what each costs): one or
 // more anneals, each with its schedule, proposal, range rule and stop rule, the lowest result
-// kept; optionally a final FIRE relaxation of each.
+// kept; optionally a final relaxation of each (FIRE or L-BFGS, core/relaxer.h).
 
 #include <array>
 #include <string>
@@ -41,7 +41,7 @@ struct AnnealPreset {
   std::string name;
   std::string description;
   std::vector<AnnealRun> runs;  ///< each starts from the start state; the lowest energy is kept
-  bool relax = true;            ///< FIRE-relax each run's result (positions and orientations)
+  bool relax = true;  ///< relax each run's result (positions and orientations), relax_options
   RelaxOptions relax_options;
   /// Multilevel start (core/coarse_model.h): a lattice with at least this many cells is first
   /// solved by this preset on the coarse model (recursively, so the coarsest level has fewer),

@@ -160,7 +160,13 @@ struct Driver {
 
   void start_run(const AnnealRun& r, AnnealCheckpoint& ck) {
     const bool first = ck.run == 0 && !coarse_start;
-    ck.state = run_start();
+    if (multilevel && ck.run + 1 == runs.size()) {
+      run_start();
+      ck.state = std::move(*coarse_start);  // the last run: no later run needs it
+      coarse_start.reset();
+    } else {
+      ck.state = run_start();
+    }
     if (first) ck.trial_moves += coarse_trial_moves;
     ck.stage = 0;
     ck.sweep = 0;
@@ -228,16 +234,12 @@ struct Driver {
 
   void finish_run(AnnealCheckpoint& ck) {
     if (preset.relax) {
-      // FIRE keeps packed rows of its own: free the sweep's (64 bytes per cell) meanwhile.
+      // The relaxer keeps packed rows of its own: free the sweep's (64 bytes per cell) meanwhile.
       sweep_workspace = SweepWorkspace{};
-      const State annealed = ck.state;
-      try {
-        relax(model, plan.slots, ck.state, preset.relax_options, progress);
-      } catch (const Cancelled&) {
-        ck.state = annealed;  // a resume repeats the whole (deterministic) relaxation
-        save(ck);
-        throw;
-      }
+      // A resume repeats the whole (deterministic) relaxation, so the checkpoint of a
+      // cancellation during it is the annealed state: saved now rather than kept in memory.
+      save(ck);
+      relax(model, plan.slots, ck.state, preset.relax_options, progress);
     }
     const double e = total_energy(model, ck.state);
     if (!ck.has_best || e < ck.best_energy) {

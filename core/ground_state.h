@@ -1,7 +1,7 @@
 #pragma once
 // The ground-state search: the lowest-energy state of the CONDOR model for one mold, by the
 // recipe of a preset (core/anneal_presets.h; docs/annealing.md): simulated annealing with
-// colour-parallel sweeps (core/sweep.h), then FIRE relaxation (core/relaxer.h), lowest of several
+// colour-parallel sweeps (core/sweep.h), then a relaxation (core/relaxer.h), lowest of several
 // runs kept.
 //
 // Deterministic: the same model, start state, preset and seed give a bit-identical result for any

@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "core/energy.h"
 #include "core/error.h"
+#include "core/relax_lbfgs.h"
 #include "core/sweep.h"
 
 namespace condor {
@@ -71,6 +74,10 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
     throw InvalidInput("relax force_tolerance = " + std::to_string(options.force_tolerance) +
                        ": must be a positive finite number");
   }
+  if (!(options.lbfgs_history >= 1)) {
+    throw InvalidInput("relax lbfgs_history = " + std::to_string(options.lbfgs_history) +
+                       ": must be >= 1");
+  }
   validate_state(model.lattice, state);
   const Lattice& L = model.lattice;
   const auto n = static_cast<Index>(L.cells());
@@ -84,6 +91,8 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
                        std::to_string(slots.neighbour.size() / kSlotsPadded) +
                        " cells, the lattice " + std::to_string(L.cells()));
   }
+  if (options.method == RelaxMethod::lbfgs)
+    return relax_lbfgs(model, slots, state, options, progress);
   Points gx(n, 3), gs(n, 3);  // dE/dx, dE/ds (tangent)
   SweepWorkspace workspace;   // the gradient kernel's packed rows, reused by every step
   Points vx = Points::Zero(n, 3), vu = Points::Zero(n, 3);  // velocities of x and u = l0 s
@@ -188,6 +197,8 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
       }
     });
     result.iterations = it + 1;
+    if (it == 512 && std::getenv("XDEBUG"))
+      fprintf(stderr, "XDEBUG relax512 E %.8g\n", total_energy(model, state));
     if (it % 256 == 0) {
       ProgressReport r;
       r.stage = "relax";

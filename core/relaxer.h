@@ -1,6 +1,7 @@
 #pragma once
 // Local relaxation of a CONDOR state on the analytic gradient (core/energy.h): FIRE, the "fast
-// inertial relaxation engine" (Bitzek et al., PRL 97, 170201 (2006)). The annealer ends with it:
+// inertial relaxation engine" (Bitzek et al., PRL 97, 170201 (2006)), or L-BFGS
+// (core/relax_lbfgs.h). The annealer ends with it:
 // annealing finds the basin (which way the cells point), FIRE finds the bottom of it far faster
 // than Metropolis moves at low eta can.
 //
@@ -8,20 +9,28 @@
 // unit kappa_NN µm and one time step; after each step s_i is renormalised and its velocity
 // projected back onto the tangent plane of the sphere.
 
+#include <cstdint>
+
 #include "core/model.h"
 #include "core/progress.h"
 #include "core/slot_table.h"
 
 namespace condor {
 
+/// FIRE (damped dynamics) or L-BFGS (quasi-Newton with a line search, core/relax_lbfgs.h).
+enum class RelaxMethod : std::uint8_t { fire = 0, lbfgs = 1 };
+
 struct RelaxOptions {
+  RelaxMethod method = RelaxMethod::fire;
   bool positions = true;          ///< move the positions of cells that are not fixed
   bool orientations = true;       ///< move the orientations of all cells
-  int max_iterations = 10000;     ///< FIRE steps (> 0)
+  int max_iterations = 10000;     ///< FIRE steps or L-BFGS iterations (> 0)
   double force_tolerance = 1e-6;  ///< converged when every cell's force is below this × kappa_NN l0
-  /// Also stop when 256 steps lower E by less than this fraction of |E| (0 = never): FIRE creeps
-  /// on soft modes long after the energy has settled (docs/annealing.md).
+  /// Also stop when 256 FIRE steps (64 L-BFGS iterations) lower E by less than this fraction of
+  /// |E| (0 = never): the search creeps on soft modes long after the energy has settled
+  /// (docs/annealing.md).
   double energy_tolerance = 0.0;
+  int lbfgs_history = 8;  ///< L-BFGS: (step, gradient change) pairs kept (>= 1)
 };
 
 struct RelaxResult {

@@ -94,13 +94,17 @@ constexpr int kRow = kernel::kRowDoubles;
 
 // The state's packed rows (SweepWorkspace) in w's storage, 64-byte aligned so that a row is one
 // cache line; filled in parallel (a memory-bound copy, ~2% of a sweep at 60k cells).
-double* packed_rows(const State& state, SweepWorkspace& w) {
-  const std::size_t n = std::size_t(state.positions.rows());
+double* aligned_rows(SweepWorkspace& w, std::size_t n) {
   constexpr std::size_t kAlign = 64 / sizeof(double);
   w.storage.resize(n * kRow + kAlign);
   const auto misalign =
       (reinterpret_cast<std::uintptr_t>(w.storage.data()) / sizeof(double)) % kAlign;
-  double* rows = w.storage.data() + (kAlign - misalign) % kAlign;
+  return w.storage.data() + (kAlign - misalign) % kAlign;
+}
+
+double* packed_rows(const State& state, SweepWorkspace& w) {
+  const std::size_t n = std::size_t(state.positions.rows());
+  double* rows = aligned_rows(w, n);
   const double* P = state.positions.data();
   const double* S = state.orientations.data();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
@@ -437,18 +441,34 @@ double kernel_energy_change(const AnnealPlan& plan, const State& state, Index ce
   return kernel_in_use().energy_change(in, cell, x.data(), s.data());
 }
 
+void kernel_energy_gradient_of_rows(const SlotTable& slots, const double* rows, double* grad_x,
+                                    double* grad_s, double* cell_energy) {
+  const auto n = static_cast<Index>(slots.kind_bits.size());
+  kernel::Input in = slot_input(slots);
+  in.rows = const_cast<double*>(rows);  // the gradient reads the rows only
+  const kernel::Entry& k = kernel_in_use();
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 512), [&](const tbb::blocked_range<Index>& r) {
+    k.gradient(in, r.begin(), r.end(), grad_x, grad_s, cell_energy);
+  });
+}
+
+void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
+                            double* grad_x, double* grad_s, double* cell_energy) {
+  const auto n = static_cast<Index>(slots.kind_bits.size());
+  CONDOR_CHECK(state.positions.rows() == n && state.orientations.rows() == n);
+  kernel_energy_gradient_of_rows(slots, packed_rows(state, workspace), grad_x, grad_s, cell_energy);
+}
+
+double* workspace_rows(SweepWorkspace& workspace, std::size_t cells) {
+  return aligned_rows(workspace, cells);
+}
+
 void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
                             Points& grad_x, Points& grad_s) {
   const auto n = static_cast<Index>(slots.kind_bits.size());
-  CONDOR_CHECK(state.positions.rows() == n && state.orientations.rows() == n);
   grad_x.resize(n, 3);
   grad_s.resize(n, 3);
-  kernel::Input in = slot_input(slots);
-  in.rows = packed_rows(state, workspace);
-  const kernel::Entry& k = kernel_in_use();
-  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 512), [&](const tbb::blocked_range<Index>& r) {
-    k.gradient(in, r.begin(), r.end(), grad_x.data(), grad_s.data());
-  });
+  kernel_energy_gradient(slots, state, workspace, grad_x.data(), grad_s.data(), nullptr);
 }
 
 std::vector<std::string> runnable_sweep_kernels() {

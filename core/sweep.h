@@ -121,6 +121,19 @@ std::vector<double> sample_energy_changes(const AnnealPlan& plan, const State& s
 /// grad_s (resized to #cells by 3): fast_energy_gradient (core/relaxer.h), which calls it.
 void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
                             Points& grad_x, Points& grad_s);
+/// The same into arrays of 3 #cells doubles each (row-major), and, unless cell_energy is null,
+/// each cell's half of the energy of its springs into cell_energy[c] in the same pass: their sum
+/// is the elastic energy to rounding (L-BFGS, core/relax_lbfgs.h).
+void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,
+                            double* grad_x, double* grad_s, double* cell_energy);
+
+/// The packed rows of `workspace` for `cells` cells, for a caller that fills them itself: 64-byte
+/// aligned, 8 doubles per cell (x, y, z, s_x, s_y, s_z, 0, 0).
+double* workspace_rows(SweepWorkspace& workspace, std::size_t cells);
+/// kernel_energy_gradient of the state held in `rows` (workspace_rows, filled by the caller):
+/// L-BFGS writes its trial states there and keeps no second State.
+void kernel_energy_gradient_of_rows(const SlotTable& slots, const double* rows, double* grad_x,
+                                    double* grad_s, double* cell_energy);
 
 /// The sweep kernels this CPU can run, widest first: "avx512" (x86-64-v4), "avx2" (x86-64-v3),
 /// "baseline" (any x86-64, or the build's own target elsewhere). All give bit-identical results;

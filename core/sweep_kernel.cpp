@@ -571,7 +571,7 @@ double energy_change(const Input& in, CellIndex cell, const double* x_new, const
 // sums, so the result is bit-identical to it (the two padding slots it also sums add exact zeros
 // to sums that start at +0).
 CONDOR_SWEEP_INLINE void gradient_lanes(const Input& in, const CellIndex* cells, int count,
-                                        double* grad_x, double* grad_s) {
+                                        double* grad_x, double* grad_s, double* cell_energy) {
   LanePoints p, q;
   load_cells(in, cells, p, q);
   const CellIndex* neighbour[kWidth];
@@ -584,7 +584,7 @@ CONDOR_SWEEP_INLINE void gradient_lanes(const Input& in, const CellIndex* cells,
   const double uniform_d[3] = {in.uniform_delta, in.uniform_delta, 0.0};
   const Words one = lanes::broadcast_word(1);
   const Doubles zero = lanes::broadcast(0.0);
-  Doubles gx = zero, gy = zero, gz = zero, hx = zero, hy = zero, hz = zero;
+  Doubles gx = zero, gy = zero, gz = zero, hx = zero, hy = zero, hz = zero, e = zero;
   for (int n = 0; n < kSlots; ++n) {
     const double* row[kWidth];
     for (int l = 0; l < kWidth; ++l) row[l] = in.rows + kRowDoubles * std::size_t(neighbour[l][n]);
@@ -607,6 +607,7 @@ CONDOR_SWEEP_INLINE void gradient_lanes(const Input& in, const CellIndex* cells,
     const Doubles cj = ux * sx + uy * sy + uz * sz;
     const Doubles res = len - l0 * (1.0 - 0.5 * d * (2.0 - ci * ci - cj * cj));
     const Doubles kr = k * res;
+    e += 0.25 * kr * res;  // half of the spring's k r^2 / 2: the other half is its other cell's
     const Doubles a = l0 * d;
     const Doubles b = a * inv;
     // dE/dx_j = -dE/dx_i = k r (l^ - l0 Delta / |l| (c_i (s_i - c_i l^) + c_j (s_j - c_j l^)))
@@ -631,14 +632,19 @@ CONDOR_SWEEP_INLINE void gradient_lanes(const Input& in, const CellIndex* cells,
       gsc[a] = out[3 + a][l];
     }
   }
+  if (cell_energy != nullptr) {
+    const Doubles energy = lanes::opaque(e);
+    for (int l = 0; l < count; ++l) cell_energy[cells[l]] = energy[l];
+  }
 }
 
-void gradient(const Input& in, CellIndex lo, CellIndex hi, double* grad_x, double* grad_s) {
+void gradient(const Input& in, CellIndex lo, CellIndex hi, double* grad_x, double* grad_s,
+              double* cell_energy) {
   for (CellIndex c = lo; c < hi; c += kWidth) {
     const int count = hi - c < kWidth ? int(hi - c) : kWidth;
     CellIndex cells[kWidth];
     for (int l = 0; l < kWidth; ++l) cells[l] = c + (l < count ? l : 0);
-    gradient_lanes(in, cells, count, grad_x, grad_s);
+    gradient_lanes(in, cells, count, grad_x, grad_s, cell_energy);
   }
 }
 

@@ -82,9 +82,12 @@ struct Entry {
   /// The energy change of moving `cell` to x, s (core/sweep.h, kernel_energy_change).
   double (*energy_change)(const Input& in, CellIndex cell, const double* x, const double* s);
   /// dE/dx and the tangent part of dE/ds of the cells [lo, hi) into grad_x, grad_s (#cells by 3,
-  /// row-major), from the packed rows (core/relaxer.h, fast_energy_gradient). Reads only the
-  /// slot-table fields and the rows of `in`.
-  void (*gradient)(const Input& in, CellIndex lo, CellIndex hi, double* grad_x, double* grad_s);
+  /// row-major), from the packed rows (core/relaxer.h, fast_energy_gradient), and, if
+  /// cell_energy is not null, each cell's half of the energy of its springs into cell_energy[c]
+  /// (summed over all cells: the elastic energy). Reads only the slot-table fields and the rows
+  /// of `in`.
+  void (*gradient)(const Input& in, CellIndex lo, CellIndex hi, double* grad_x, double* grad_s,
+                   double* cell_energy);
 };
 
 #if defined(__x86_64__)

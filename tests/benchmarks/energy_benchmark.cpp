@@ -1,6 +1,7 @@
 // The local energy change of one trial move on a ~60,000-cell lattice: the quantity every
 // Metropolis step evaluates (issue 3). The annealer's packed sweep kernel is measured in
-// sweep_benchmark.cpp; this is the reference path through core/energy.h.
+// sweep_benchmark.cpp; this is the reference path through core/energy.h. Also the gradient and
+// the two relaxers (core/relaxer.h): cost per step, and energy reached against time.
 
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
@@ -8,10 +9,12 @@
 #include <vector>
 
 #include "core/analytic_region.h"
+#include "core/anneal_schedule.h"
 #include "core/energy.h"
 #include "core/relaxer.h"
 #include "core/rng.h"
 #include "core/slot_table.h"
+#include "core/sweep.h"
 
 namespace condor {
 namespace {
@@ -120,6 +123,87 @@ void BM_RelaxSteps(benchmark::State& bstate) {
 }
 BENCHMARK(BM_RelaxSteps)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RelaxSteps)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// 100 L-BFGS iterations (core/relax_lbfgs.h) from the cast state, as BM_RelaxSteps: the cost of
+// an iteration (one energy-and-gradient pass per accepted step, the two-loop recursion, the
+// step). range(0): 0 = ~60k cells, 1 = ~1M cells; range(1): curvature pairs (4: `fast`,
+// 8: `thorough`).
+void BM_LbfgsIterations(benchmark::State& bstate) {
+  const Model& m = bstate.range(0) == 0 ? pillar_model() : pillar_model_1m();
+  const State cast = cast_state(m.lattice, 1);
+  const SlotTable slots = make_slot_table(m.lattice);
+  RelaxOptions o;
+  o.method = RelaxMethod::lbfgs;
+  o.lbfgs_history = int(bstate.range(1));
+  o.max_iterations = 100;
+  o.force_tolerance = 1e-300;
+  for (auto _ : bstate) {
+    State s = cast;
+    benchmark::DoNotOptimize(relax(m, slots, s, o).energy);
+  }
+  bstate.SetItemsProcessed(bstate.iterations() * 100);
+  bstate.counters["cells"] = double(m.lattice.cells());
+}
+BENCHMARK(BM_LbfgsIterations)
+    ->Args({0, 4})
+    ->Args({0, 8})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_LbfgsIterations)
+    ->Args({1, 4})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Energy reached against time: FIRE (range(0) = 0) or L-BFGS with 4 pairs (1) for range(1)
+// steps or iterations, from one and the same annealed state of the ~60k-cell pillar mold (the
+// cast gel annealed by 300 sweeps of `fast`'s single-level recipe). Counter "energy": E at the
+// end, kappa_NN µm^2; the time is the wall time of the relaxation alone.
+const State& annealed_pillar() {
+  static const State annealed = [] {
+    const Model& m = pillar_model();
+    const AnnealPlan plan = make_anneal_plan(m);
+    State s = cast_state(m.lattice, 1);
+    SweepParams p;
+    p.proposal = Proposal::step;
+    p.trials = {1, 3, 0};
+    p.position_range = 10.0;
+    p.orientation_range = 0.5;
+    const AnnealSchedule schedule{ScheduleKind::exponential, 300, 1e-3};
+    const double eta0 = find_initial_eta(sample_energy_changes(plan, s, p, 4096), 0.8);
+    SweepWorkspace w;
+    for (int k = 0; k < schedule.sweeps; ++k) {
+      p.eta = schedule_eta(schedule, eta0, k);
+      p.sweep = std::uint64_t(k);
+      sweep(plan, s, p, w);
+    }
+    return s;
+  }();
+  return annealed;
+}
+
+void BM_RelaxAnnealedPillar(benchmark::State& bstate) {
+  const Model& m = pillar_model();
+  const State& start = annealed_pillar();
+  const SlotTable slots = make_slot_table(m.lattice);
+  RelaxOptions o;
+  o.method = bstate.range(0) == 0 ? RelaxMethod::fire : RelaxMethod::lbfgs;
+  o.lbfgs_history = 4;
+  o.max_iterations = int(bstate.range(1));
+  o.force_tolerance = 1e-300;
+  double energy = 0.0;
+  for (auto _ : bstate) {
+    State s = start;
+    energy = relax(m, slots, s, o).energy;
+  }
+  bstate.counters["energy"] = energy;
+  bstate.counters["start_energy"] = total_energy(m, start);
+}
+BENCHMARK(BM_RelaxAnnealedPillar)
+    ->ArgsProduct({{0, 1}, {500, 1000, 2000, 4000}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace condor

@@ -35,10 +35,13 @@ PillarBox pillar_mold(double scale) {
   return s;
 }
 
+// The model and cast state. The sweep benchmarks' AnnealPlan is made on first use (plan_of):
+// the whole-search benchmarks make their own, and a second one in the fixture would add ~100
+// bytes per cell to the peak memory they report.
 struct Fixture {
   std::unique_ptr<PillarBoxRegion> region;
   Model model;
-  AnnealPlan plan;
+  mutable std::unique_ptr<AnnealPlan> plan;
   State state;
 };
 
@@ -51,10 +54,14 @@ const Fixture& fixture(double scale) {
     ModelParams p;
     p.lattice.delta = 0.8;
     f->model = make_model(*f->region, p);
-    f->plan = make_anneal_plan(f->model);
     f->state = cast_state(f->model.lattice, 1);
   }
   return *f;
+}
+
+const AnnealPlan& plan_of(const Fixture& f) {
+  if (!f.plan) f.plan = std::make_unique<AnnealPlan>(make_anneal_plan(f.model));
+  return *f.plan;
 }
 
 // Sweeps at a mid-anneal temperature and ranges (acceptance ~0.4), threads = range(0), with the
@@ -73,7 +80,7 @@ void BM_Sweep(benchmark::State& bench, double scale, std::array<int, 3> trials_p
   std::uint64_t trials = 0, accepted = 0;
   for (auto _ : bench) {
     arena.execute([&] {
-      const SweepStats st = sweep(f.plan, s, p, workspace);
+      const SweepStats st = sweep(plan_of(f), s, p, workspace);
       trials += st.total_trials();
       accepted += st.total_accepted();
     });

@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <ostream>
 
 #include "core/analytic_region.h"
 #include "core/energy.h"
@@ -112,7 +113,18 @@ TEST(FastGradient, EqualsTheAnalyticGradientOfCore) {
   EXPECT_TRUE(fx == rx && fs == rs) << "Delta per slot";
 }
 
-TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {
+}  // namespace
+
+void PrintTo(RelaxMethod method, std::ostream* os) {
+  *os << (method == RelaxMethod::fire ? "fire" : "lbfgs");
+}
+
+namespace {
+
+// Every relaxation test runs with both methods.
+class Relax : public ::testing::TestWithParam<RelaxMethod> {};
+
+TEST_P(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {
   // Issue 3: with every s = z and small Delta, l_u = l0 (1 - Delta/2 (2 - c_i^2 - c_j^2)) is met
   // to first order by the affine strain diag(-Delta, -Delta, 0): a spring at angle theta to z
   // then shortens by Delta sin^2(theta) l0, which is exactly l0 - l_u. The residual mismatch is
@@ -127,6 +139,7 @@ TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {
   s.orientations.col(2).setOnes();
   const double e_cast = total_energy(m, s);
   RelaxOptions opt;
+  opt.method = GetParam();
   opt.orientations = false;
   opt.max_iterations = 20000;
   opt.force_tolerance = 1e-8;
@@ -149,11 +162,12 @@ TEST(Relax, AlignedFreeBlockContractsByDeltaAcrossTheCellsAndNotAlongThem) {
   EXPECT_EQ(s.orientations.col(2).minCoeff(), 1.0);
 }
 
-TEST(Relax, ConvergesToForceTolerance) {
+TEST_P(Relax, ConvergesToForceTolerance) {
   const auto region = testing::small_box(100.0, 3, 3, 2);
   const Model m = make_model(region, testing::params(100.0, 0.5));
   State s = cast_state(m.lattice, 11);
   RelaxOptions opt;
+  opt.method = GetParam();
   opt.force_tolerance = 1e-6;
   opt.max_iterations = 50000;
   const double e0 = total_energy(m, s);
@@ -170,7 +184,7 @@ TEST(Relax, ConvergesToForceTolerance) {
   }
 }
 
-TEST(Relax, FixedCellsKeepTheirPositionsAndCellsStayInTheWorkingArea) {
+TEST_P(Relax, FixedCellsKeepTheirPositionsAndCellsStayInTheWorkingArea) {
   // Pillar box: tethered cells may not move; the gel is compressed by 10% towards its centre at
   // Delta = 0, so it pushes outwards into the walls while it re-expands.
   PillarBox shape;
@@ -190,6 +204,7 @@ TEST(Relax, FixedCellsKeepTheirPositionsAndCellsStayInTheWorkingArea) {
     s.positions.row(c) = (centre + 0.9 * (s.positions.row(c).transpose() - centre)).transpose();
   }
   RelaxOptions opt;
+  opt.method = GetParam();
   opt.max_iterations = 3000;
   relax(m, s, opt);
   std::size_t fixed = 0;
@@ -204,11 +219,12 @@ TEST(Relax, FixedCellsKeepTheirPositionsAndCellsStayInTheWorkingArea) {
   EXPECT_GT(fixed, 0u);
 }
 
-TEST(Relax, SameResultForOneAndTwoThreads) {
+TEST_P(Relax, SameResultForOneAndTwoThreads) {
   const auto region = testing::small_box(100.0, 4, 3, 3);
   const Model m = make_model(region, testing::params(100.0, 0.6));
   State a = cast_state(m.lattice, 5), b = a;
   RelaxOptions opt;
+  opt.method = GetParam();
   opt.max_iterations = 500;
   tbb::task_arena(1).execute([&] { relax(m, a, opt); });
   tbb::task_arena(2).execute([&] { relax(m, b, opt); });
@@ -216,11 +232,12 @@ TEST(Relax, SameResultForOneAndTwoThreads) {
   EXPECT_TRUE(a.orientations == b.orientations);
 }
 
-TEST(Relax, RefusesBadOptions) {
+TEST_P(Relax, RefusesBadOptions) {
   const auto region = testing::small_box(100.0, 2, 2, 2);
   const Model m = make_model(region, testing::params(100.0, 0.2));
   State s = cast_state(m.lattice, 1);
   RelaxOptions opt;
+  opt.method = GetParam();
   opt.max_iterations = 0;
   EXPECT_THROW(relax(m, s, opt), InvalidInput);
   opt.max_iterations = 10;
@@ -229,15 +246,20 @@ TEST(Relax, RefusesBadOptions) {
   opt.force_tolerance = 1e-6;
   opt.energy_tolerance = -1e-3;
   EXPECT_THROW(relax(m, s, opt), InvalidInput);
+  opt.energy_tolerance = 0.0;
+  opt.lbfgs_history = 0;
+  EXPECT_THROW(relax(m, s, opt), InvalidInput);
 }
 
-TEST(Relax, EnergyToleranceStopsOnceTheEnergySettles) {
-  // The same relaxation with and without the energy test: with it, FIRE stops at the first
-  // multiple of 256 steps where the last 256 lowered E by less than the tolerance, at an energy
-  // within that fraction of where the force test stops; without it, only the force test stops.
+TEST_P(Relax, EnergyToleranceStopsOnceTheEnergySettles) {
+  // The same relaxation with and without the energy test: with it, the relaxer stops at the
+  // first multiple of its window (256 FIRE steps, 64 L-BFGS iterations) where the last window
+  // lowered E by less than the tolerance, at an energy within that fraction of where the force
+  // test stops; without it, only the force test stops.
   const auto region = testing::small_box(100.0, 3, 3, 2);
   const Model m = make_model(region, testing::params(100.0, 0.5));
   RelaxOptions opt;
+  opt.method = GetParam();
   opt.force_tolerance = 1e-7;
   opt.max_iterations = 50000;
   State full = cast_state(m.lattice, 11);
@@ -249,12 +271,77 @@ TEST(Relax, EnergyToleranceStopsOnceTheEnergySettles) {
   const RelaxResult b = relax(m, early, opt);
   EXPECT_TRUE(b.settled);
   EXPECT_FALSE(b.converged);
-  EXPECT_EQ(b.iterations % 256, 1);  // the test follows step 256 k (steps counted from 1)
+  if (GetParam() == RelaxMethod::fire) {
+    EXPECT_EQ(b.iterations % 256, 1);  // the test follows step 256 k (steps counted from 1)
+  } else {
+    EXPECT_EQ(b.iterations % 64, 0);  // the test precedes iteration 64 k
+  }
   EXPECT_LT(b.iterations, a.iterations);
   EXPECT_GE(b.energy, a.energy);
   // A test, not a bound: the energy still to come is not limited by the last 256 steps' drop.
   EXPECT_LT(b.energy - a.energy, 1e-2 * std::abs(a.energy));
 }
+
+TEST(RelaxLbfgs, ReachesTheRelaxedBlockInFewerIterationsThanFire) {
+  // Delta = 0 and a block squeezed by 10% towards its centre: the only minimum is the
+  // unstrained block (E = 0, up to a rigid motion). Both methods must get there (E below 1e-12
+  // of the squeezed block's); L-BFGS, with its curvature model of the slow, long-wavelength
+  // re-expansion, in fewer iterations than FIRE has steps. That is why the presets use it.
+  const auto region = testing::small_box(100.0, 8, 4, 3);
+  Model m = make_model(region, testing::params(100.0, 0.0));
+  m.working_area = WorkingAreaMask::everywhere();  // no wall in the way of the re-expansion
+  State squeezed = cast_state(m.lattice, 4);
+  const Vec3 centre = squeezed.positions.colwise().mean().transpose();
+  for (Eigen::Index c = 0; c < squeezed.positions.rows(); ++c) {
+    squeezed.positions.row(c) =
+        (centre + 0.9 * (squeezed.positions.row(c).transpose() - centre)).transpose();
+  }
+  const double e0 = total_energy(m, squeezed);
+  ASSERT_GT(e0, 0.0);
+  int iterations[2] = {0, 0};
+  for (const RelaxMethod method : {RelaxMethod::fire, RelaxMethod::lbfgs}) {
+    State s = squeezed;
+    RelaxOptions opt;
+    opt.method = method;
+    opt.max_iterations = 50000;
+    opt.force_tolerance = 1e-9;
+    const RelaxResult r = relax(m, s, opt);
+    EXPECT_TRUE(r.converged) << int(method);
+    EXPECT_LT(r.energy, 1e-12 * e0) << int(method);
+    iterations[int(method)] = r.iterations;
+  }
+  EXPECT_LT(iterations[1], iterations[0]);
+}
+
+TEST(RelaxLbfgs, SameResultForOneAndTwoThreadsOverManyChunks) {
+  // L-BFGS sums its dot products in fixed chunks of 4096 cells (12,288 vector elements): a
+  // lattice of several chunks, so that the split into chunks is exercised, must give the same
+  // bits on one and two threads. Blocked steps at the walls and the penalty are included: the
+  // cast gel at Delta = 0.7 contracts away from them, and some cells start outside.
+  const auto region = testing::small_box(100.0, 20, 14, 12);
+  const Model m = make_model(region, testing::params(100.0, 0.7));
+  ASSERT_GT(m.lattice.cells(), 3u * 4096u);
+  State a = cast_state(m.lattice, 8);
+  for (Eigen::Index c = 0; c < 40; ++c) a.positions(c, 0) -= 300.0;  // outside the box
+  State b = a;
+  const double e_start = total_energy(m, a);
+  RelaxOptions opt;
+  opt.method = RelaxMethod::lbfgs;
+  opt.max_iterations = 150;
+  RelaxResult ra, rb;
+  tbb::task_arena(1).execute([&] { ra = relax(m, a, opt); });
+  tbb::task_arena(2).execute([&] { rb = relax(m, b, opt); });
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_EQ(ra.energy, rb.energy);
+  EXPECT_TRUE(a.positions == b.positions);
+  EXPECT_TRUE(a.orientations == b.orientations);
+  EXPECT_LT(ra.energy, e_start);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, Relax, ::testing::Values(RelaxMethod::fire, RelaxMethod::lbfgs),
+                         [](const ::testing::TestParamInfo<RelaxMethod>& p) {
+                           return p.param == RelaxMethod::fire ? "fire" : "lbfgs";
+                         });
 
 }  // namespace
 }  // namespace condor

@@ -298,6 +298,7 @@ TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
     std::vector<double> samples;
     double change;
     Points grad_x, grad_s;
+    std::vector<double> cell_energy;
   };
   for (const Model* m : {&model, &varied}) {
     for (const SweepParams* p : {&cauchy, &step}) {
@@ -306,7 +307,7 @@ TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
       std::vector<Result> results;
       for (const std::string& isa : isas) {
         use_sweep_kernel(isa);
-        Result r{cast_state(m->lattice, 6), {}, {}, 0.0, {}, {}};
+        Result r{cast_state(m->lattice, 6), {}, {}, 0.0, {}, {}, {}};
         SweepParams q = *p;
         for (int k = 0; k < 3; ++k, ++q.sweep) {
           const SweepStats st = sweep(plan, r.state, q);
@@ -318,6 +319,10 @@ TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
         r.change = kernel_energy_change(plan, r.state, cell, x, Vec3(0.0, 0.6, 0.8));
         SweepWorkspace w;
         kernel_energy_gradient(plan.slots, r.state, w, r.grad_x, r.grad_s);
+        Points gx(r.grad_x.rows(), 3), gs(r.grad_s.rows(), 3);
+        r.cell_energy.assign(m->lattice.cells(), 0.0);
+        kernel_energy_gradient(plan.slots, r.state, w, gx.data(), gs.data(), r.cell_energy.data());
+        EXPECT_TRUE(gx == r.grad_x && gs == r.grad_s) << "the energy changes no gradient bit";
         results.push_back(std::move(r));
       }
       use_sweep_kernel(before);
@@ -332,11 +337,46 @@ TEST_F(SweepOnPillarBox, InstructionSetsAgreeBitForBit) {
         EXPECT_EQ(results[i].change, results[0].change);
         EXPECT_TRUE(results[i].grad_x == results[0].grad_x);
         EXPECT_TRUE(results[i].grad_s == results[0].grad_s);
+        EXPECT_EQ(results[i].cell_energy, results[0].cell_energy);
       }
       EXPECT_FALSE(results[0].state.positions == cast_state(m->lattice, 6).positions);
     }
   }
   EXPECT_EQ(sweep_kernel_in_use(), before) << "the test leaves the kernel it found";
+}
+
+TEST_F(SweepOnPillarBox, CellEnergiesOfTheGradientPassSumToTheElasticEnergy) {
+  // Each cell gets half of each of its springs' k r^2 / 2, so the cells' sum is the elastic
+  // energy of energy_parts, up to rounding (other order of the sum, and 1 / (|l| + tiny) in the
+  // kernel): 1e-12 relative, on a state with stretched, compressed and turned springs, with a
+  // uniform Delta and with Delta per spring. Cells outside the working area add no elastic
+  // energy here: the penalty is not the kernel's.
+  Model varied = model;
+  for (std::size_t sp = 0; sp < varied.lattice.delta.size(); ++sp) {
+    varied.lattice.delta[sp] = 0.3 + 0.2 * double(sp % 4);
+  }
+  for (const Model* m : {&model, &varied}) {
+    State s = cast_state(m->lattice, 9);
+    Rng rng(4, 1);
+    for (Eigen::Index c = 0; c < s.positions.rows(); ++c) {
+      if (m->lattice.fixed[std::size_t(c)]) continue;
+      s.positions.row(c) +=
+          25.0 * Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5).transpose();
+    }
+    const SlotTable slots = make_slot_table(m->lattice);
+    SweepWorkspace w;
+    Points gx(s.positions.rows(), 3), gs(s.positions.rows(), 3);
+    std::vector<double> cell_energy(m->lattice.cells(), -1.0);
+    kernel_energy_gradient(slots, s, w, gx.data(), gs.data(), cell_energy.data());
+    double sum = 0.0;
+    for (double e : cell_energy) {
+      EXPECT_GE(e, 0.0);
+      sum += e;
+    }
+    const double elastic = energy_parts(*m, s).elastic;
+    ASSERT_GT(elastic, 0.0);
+    EXPECT_NEAR(sum, elastic, 1e-12 * elastic) << (m == &model ? "uniform" : "per spring");
+  }
 }
 
 TEST(SweepKernel, AnUnknownInstructionSetIsRefusedByName) {
