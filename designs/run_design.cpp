@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/contraction.h"
+#include "core/deformation.h"
 #include "core/energy.h"
 #include "core/error.h"
 #include "core/ground_state.h"
@@ -193,6 +194,9 @@ RunSummary run_in_region(const Design& design, const Region& region, const RunRe
     s.tissue_mesh.bodies = mesh_report.bodies;
     s.tissue_mesh.triangles = std::size_t(tissue.faces.rows());
     s.tissue_mesh.crossing_face_pairs = mesh_report.remaining_pairs;
+    constexpr double kMm3PerUm3 = 1e-9;
+    s.tissue_mesh.volume_mm3 = kMm3PerUm3 * enclosed_volume(tissue);
+    s.tissue_mesh.cells_volume_mm3 = kMm3PerUm3 * cell_volumes(model.lattice, st.positions).sum();
     // The export's cost on its own line: it was minutes for large molds once.
     char done[96];
     std::snprintf(done, sizeof done, "tissue mesh: %lld triangles in %.1f s",

@@ -34,7 +34,9 @@ std::string summary_json_text(const RunSummary& s) {
   if (s.tissue_mesh.written) {
     j["tissue_mesh"] = {{"bodies", s.tissue_mesh.bodies},
                         {"triangles", s.tissue_mesh.triangles},
-                        {"crossing_face_pairs", s.tissue_mesh.crossing_face_pairs}};
+                        {"crossing_face_pairs", s.tissue_mesh.crossing_face_pairs},
+                        {"volume_mm3", s.tissue_mesh.volume_mm3},
+                        {"cells_volume_mm3", s.tissue_mesh.cells_volume_mm3}};
   }
   return j.dump(2) + "\n";
 }
@@ -86,6 +88,11 @@ RunSummary parse_summary(std::string_view text, const std::string& label) {
       s.tissue_mesh.triangles = get(m, "triangles", "tissue_mesh.triangles").get<std::size_t>();
       s.tissue_mesh.crossing_face_pairs =
           get(m, "crossing_face_pairs", "tissue_mesh.crossing_face_pairs").get<std::size_t>();
+      // Added after the first summaries were written: absent in those, so optional.
+      if (m.contains("volume_mm3")) s.tissue_mesh.volume_mm3 = m.at("volume_mm3").get<double>();
+      if (m.contains("cells_volume_mm3")) {
+        s.tissue_mesh.cells_volume_mm3 = m.at("cells_volume_mm3").get<double>();
+      }
     }
   } catch (const nlohmann::json::exception& e) {
     throw InvalidInput(label + ": a key has the wrong type (" + e.what() + ")");

@@ -28,10 +28,12 @@ struct RunSummary {
   DesignScores scores;
   /// The exported tissue mesh (absent from summary.json when none was written): separate
   /// bodies, triangles, and pairs of faces that still cross where tangled cells next to tethers
-  /// fold the surface (0 for a mesh that passes condor check).
+  /// fold the surface (0 for a mesh that passes condor check); the volume it encloses and the
+  /// cells' volume sum v0 |det F| (core/deformation.h), mm^3, which it should match.
   struct TissueMesh {
     bool written = false;
     std::size_t bodies = 0, triangles = 0, crossing_face_pairs = 0;
+    double volume_mm3 = 0.0, cells_volume_mm3 = 0.0;
   } tissue_mesh;
 };
 

@@ -1,5 +1,6 @@
 #include "geometry/triangle_mesh.h"
 
+#include <Eigen/Geometry>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -17,6 +18,21 @@ Aabb mesh_bounds(const TriangleMesh& mesh) {
   box.lo = mesh.vertices.colwise().minCoeff().transpose();
   box.hi = mesh.vertices.colwise().maxCoeff().transpose();
   return box;
+}
+
+double enclosed_volume(const TriangleMesh& mesh) {
+  if (mesh.faces.rows() == 0) return 0.0;
+  // Relative to the bounding-box centre: the same volume for a closed surface, without the
+  // cancellation of large coordinates.
+  const Vec3 c = mesh_bounds(mesh).centre();
+  double six_v = 0.0;
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
+    const Vec3 a = mesh.vertices.row(mesh.faces(f, 0)).transpose() - c;
+    const Vec3 b = mesh.vertices.row(mesh.faces(f, 1)).transpose() - c;
+    const Vec3 d = mesh.vertices.row(mesh.faces(f, 2)).transpose() - c;
+    six_v += a.dot(b.cross(d));
+  }
+  return six_v / 6.0;
 }
 
 Aabb mesh_bounds(std::span<const TriangleMesh> meshes) {

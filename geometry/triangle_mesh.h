@@ -24,6 +24,11 @@ Aabb mesh_bounds(const TriangleMesh& mesh);
 /// Bounding box of several meshes, µm.
 Aabb mesh_bounds(std::span<const TriangleMesh> meshes);
 
+/// Signed volume enclosed by the faces, µm^3: the sum over faces of v0 . (v1 x v2) / 6
+/// (divergence theorem). Exact for any closed surface, positive when the faces are
+/// counter-clockwise seen from outside, negative when inside out; 0 for an empty mesh.
+double enclosed_volume(const TriangleMesh& mesh);
+
 /// All meshes in one (face indices shifted); vertices are not welded.
 TriangleMesh merge_meshes(std::span<const TriangleMesh> meshes);
 

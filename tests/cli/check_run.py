@@ -46,11 +46,19 @@ def check_outputs(out):
     co.require(m["triangles"] == tris, f"tissue.stl has {tris} triangles, summary {m['triangles']}")
     co.require(m["bodies"] >= 1 and m["crossing_face_pairs"] == 0,
                f"tissue mesh: {m['bodies']} bodies, {m['crossing_face_pairs']} crossing face pairs")
+    # The surface is carried by the cells' local deformation, so it encloses about their volume:
+    # 0.2-1.5% apart on the sample designs at full size (docs/geometry.md), up to ~7% on these
+    # coarse lattices (l0 = 300-1000 µm, a few cells thick), where the surface's placement
+    # within the outer layer of cells is a larger share of the volume.
+    vol, cells_vol = m["volume_mm3"], m["cells_volume_mm3"]
+    co.require(cells_vol > 0 and abs(vol / cells_vol - 1) < 0.10,
+               f"tissue mesh encloses {vol} mm^3, the cells {cells_vol} mm^3")
     for k in co.SCORE_KEYS:
         v = s["scores"][k]
         co.require(v == v and -0.5 - 1e-12 <= v <= 1.0 + 1e-12, f"scores.{k} = {v} out of range")
     print(f"{out}: {s['cells']} cells, E = {s['energy']:.10g} (recomputed rel. diff {rel:.2g}), "
-          f"{tris} triangles, score {s['scores']['score']:.4f}, {s['runtime_seconds']:.2f} s")
+          f"{tris} triangles, volume {vol / cells_vol - 1:+.2%} of the cells', "
+          f"score {s['scores']['score']:.4f}, {s['runtime_seconds']:.2f} s")
     return s
 
 

@@ -47,12 +47,14 @@ TEST(RunSummary, JsonRoundTripsExactly) {
   // No mesh written: no tissue_mesh key; with one, its counts round-trip.
   EXPECT_EQ(text.find("tissue_mesh"), std::string::npos);
   EXPECT_FALSE(b.tissue_mesh.written);
-  s.tissue_mesh = {true, 2, 148324, 5};
+  s.tissue_mesh = {true, 2, 148324, 5, 7.3731234567891234, 7.3870000000000001};
   const RunSummary c = parse_summary(summary_json_text(s), "summary.json");
   EXPECT_TRUE(c.tissue_mesh.written);
   EXPECT_EQ(c.tissue_mesh.bodies, 2u);
   EXPECT_EQ(c.tissue_mesh.triangles, 148324u);
   EXPECT_EQ(c.tissue_mesh.crossing_face_pairs, 5u);
+  EXPECT_EQ(c.tissue_mesh.volume_mm3, s.tissue_mesh.volume_mm3);  // 17 digits: exact
+  EXPECT_EQ(c.tissue_mesh.cells_volume_mm3, s.tissue_mesh.cells_volume_mm3);
 }
 
 TEST(RunSummary, MissingKeysAreNamed) {

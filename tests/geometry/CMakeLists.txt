@@ -7,6 +7,7 @@ condor_add_test_suite(geometry_tests
     mold_region_test.cpp
     test_meshes.cpp
     tissue_mesh_test.cpp
+    triangle_mesh_test.cpp
     write_mesh_test.cpp
   LIBS condor::geometry condor::core)
 target_include_directories(geometry_tests PRIVATE ${PROJECT_SOURCE_DIR})
