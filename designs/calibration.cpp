@@ -8,10 +8,12 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 #include "designs/atomic_file.h"
 #include "designs/cell_density.h"
+#include "designs/design.h"
 #include "designs/plot_svg.h"
 
 namespace condor {
@@ -310,6 +312,19 @@ std::string well_curve_key(const std::filesystem::path& well_design,
     h *= 1099511628211ull;
   };
   mix(bytes);
+  // The meshes it names: editing one changes the curve as surely as editing the TOML. A file
+  // that is not a valid design keys by its text alone; the run will say what is wrong with it.
+  try {
+    const Design design = parse_design(bytes, well_design, false);
+    std::vector<std::filesystem::path> meshes = design.tethers;
+    meshes.insert(meshes.begin(), design.cavity);
+    for (const auto& mesh : meshes) {
+      std::error_code ec;
+      mix(std::filesystem::is_regular_file(mesh, ec) ? read_file(mesh) : "<no file>");
+    }
+  } catch (const InvalidInput&) {
+    mix("<not a design>");
+  }
   mix(solver_version);
   mix(preset.value_or("<design default>"));
   char buf[17];

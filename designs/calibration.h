@@ -105,8 +105,9 @@ struct WellCurveOptions {
   std::filesystem::path cache_dir;  ///< curves live in cache_dir/<key>/
 };
 
-/// Cache key of a well curve: FNV-1a 64 (hex) of the design file's bytes, solver version and
-/// preset. Throws InvalidInput naming the file if it cannot be read.
+/// Cache key of a well curve: FNV-1a 64 (hex) of the design file's bytes, of the bytes of the
+/// cavity and tether meshes it names, solver version and preset. Throws InvalidInput naming the
+/// file if it cannot be read.
 std::string well_curve_key(const std::filesystem::path& well_design,
                            const std::string& solver_version,
                            const std::optional<std::string>& preset);

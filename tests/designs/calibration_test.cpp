@@ -220,6 +220,24 @@ TEST(Calibration, WellCurveIsCachedByDesignContent) {
   EXPECT_EQ(calls, 9);  // so does a changed design file
 }
 
+TEST(Calibration, WellCurveCacheKeyCoversTheMeshes) {
+  // A design whose TOML is unchanged but whose cavity or tether mesh was edited is another well:
+  // its cached curve must not be reused.
+  const fs::path dir = fresh_dir("cachemesh");
+  const fs::path design = dir / "well.toml";
+  std::ofstream(design) << "name = \"well\"\n[geometry]\ncavity = \"cavity.stl\"\n"
+                           "tethers = [\"ring.stl\"]\n[tissue]\ndelta = 0.5\n";
+  std::ofstream(dir / "cavity.stl") << "solid a\nendsolid a\n";
+  std::ofstream(dir / "ring.stl") << "solid r\nendsolid r\n";
+  const std::string key = well_curve_key(design, "v1", std::nullopt);
+  EXPECT_EQ(well_curve_key(design, "v1", std::nullopt), key);
+  std::ofstream(dir / "cavity.stl") << "solid b\nendsolid b\n";
+  const std::string key_cavity = well_curve_key(design, "v1", std::nullopt);
+  EXPECT_NE(key_cavity, key);
+  std::ofstream(dir / "ring.stl") << "solid s\nendsolid s\n";
+  EXPECT_NE(well_curve_key(design, "v1", std::nullopt), key_cavity);
+}
+
 TEST(Calibration, WellCurveNeedsRadialContraction) {
   const fs::path dir = fresh_dir("noradial");
   const fs::path design = dir / "pillar.toml";
