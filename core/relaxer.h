@@ -1,9 +1,9 @@
 #pragma once
 // Local relaxation of a CONDOR state on the analytic gradient (core/energy.h): FIRE, the "fast
 // inertial relaxation engine" (Bitzek et al., PRL 97, 170201 (2006)), or L-BFGS
-// (core/relax_lbfgs.h). The annealer ends with it:
-// annealing finds the basin (which way the cells point), FIRE finds the bottom of it far faster
-// than Metropolis moves at low eta can.
+// (core/relax_lbfgs.h; the presets use it). The annealer ends with it: annealing finds the basin
+// (which way the cells point), the relaxer finds the bottom of it far faster than Metropolis
+// moves at low eta can.
 //
 // Orientations are moved as u_i = l0 s_i (µm), so that position and orientation forces share the
 // unit kappa_NN µm and one time step; after each step s_i is renormalised and its velocity
@@ -34,7 +34,7 @@ struct RelaxOptions {
 };
 
 struct RelaxResult {
-  int iterations = 0;      ///< FIRE steps taken
+  int iterations = 0;      ///< FIRE steps or L-BFGS iterations taken
   double energy = 0.0;     ///< total energy E at the end, kappa_NN µm^2
   bool converged = false;  ///< the force tolerance was reached within max_iterations
   bool settled = false;    ///< stopped by energy_tolerance
