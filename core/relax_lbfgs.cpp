@@ -10,6 +10,7 @@
 #include "core/energy.h"
 #include "core/error.h"
 #include "core/sweep.h"
+#include "core/sweep_kernel.h"
 
 namespace condor {
 namespace {
@@ -30,7 +31,7 @@ constexpr int kSettleWindow = 64;
 // taken in fixed chunks, in order, so they do not depend on the thread count.
 constexpr std::size_t kCellChunk = 4096;
 // Doubles per packed row (core/sweep.h, workspace_rows).
-constexpr std::size_t kRowDoubles = 8;
+constexpr auto kRowDoubles = std::size_t(sweep_kernel::kRowDoubles);
 constexpr std::size_t kChunk = 3 * kCellChunk;
 
 // The variables z = (x_1 .. x_n, u_1 .. u_n) and vectors like them, flat: in double where the

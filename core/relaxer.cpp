@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -197,8 +195,6 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
       }
     });
     result.iterations = it + 1;
-    if (it == 512 && std::getenv("XDEBUG"))
-      fprintf(stderr, "XDEBUG relax512 E %.8g\n", total_energy(model, state));
     if (it % 256 == 0) {
       ProgressReport r;
       r.stage = "relax";

@@ -92,19 +92,11 @@ Constants constants_of(const Lattice& L) {
 
 constexpr int kRow = kernel::kRowDoubles;
 
-// The state's packed rows (SweepWorkspace) in w's storage, 64-byte aligned so that a row is one
-// cache line; filled in parallel (a memory-bound copy, ~2% of a sweep at 60k cells).
-double* aligned_rows(SweepWorkspace& w, std::size_t n) {
-  constexpr std::size_t kAlign = 64 / sizeof(double);
-  w.storage.resize(n * kRow + kAlign);
-  const auto misalign =
-      (reinterpret_cast<std::uintptr_t>(w.storage.data()) / sizeof(double)) % kAlign;
-  return w.storage.data() + (kAlign - misalign) % kAlign;
-}
-
+// The state's packed rows (workspace_rows) filled from the state in parallel (a memory-bound
+// copy, ~2% of a sweep at 60k cells).
 double* packed_rows(const State& state, SweepWorkspace& w) {
   const std::size_t n = std::size_t(state.positions.rows());
-  double* rows = aligned_rows(w, n);
+  double* rows = workspace_rows(w, n);
   const double* P = state.positions.data();
   const double* S = state.orientations.data();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
@@ -272,6 +264,15 @@ inline double spring_energy_flat(double k, double l0, double d, const double* xi
 }
 
 }  // namespace
+
+// 64-byte aligned, so that a row is one cache line.
+double* workspace_rows(SweepWorkspace& w, std::size_t n) {
+  constexpr std::size_t kAlign = 64 / sizeof(double);
+  w.storage.resize(n * kRow + kAlign);
+  const auto misalign =
+      (reinterpret_cast<std::uintptr_t>(w.storage.data()) / sizeof(double)) % kAlign;
+  return w.storage.data() + (kAlign - misalign) % kAlign;
+}
 
 double SweepStats::acceptance() const {
   return ratio(total_accepted(), total_trials());
@@ -457,10 +458,6 @@ void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWor
   const auto n = static_cast<Index>(slots.kind_bits.size());
   CONDOR_CHECK(state.positions.rows() == n && state.orientations.rows() == n);
   kernel_energy_gradient_of_rows(slots, packed_rows(state, workspace), grad_x, grad_s, cell_energy);
-}
-
-double* workspace_rows(SweepWorkspace& workspace, std::size_t cells) {
-  return aligned_rows(workspace, cells);
 }
 
 void kernel_energy_gradient(const SlotTable& slots, const State& state, SweepWorkspace& workspace,

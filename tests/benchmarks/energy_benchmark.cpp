@@ -157,8 +157,9 @@ BENCHMARK(BM_LbfgsIterations)
 
 // Energy reached against time: FIRE (range(0) = 0) or L-BFGS with 4 pairs (1) for range(1)
 // steps or iterations, from one and the same annealed state of the ~60k-cell pillar mold (the
-// cast gel annealed by 300 sweeps of `fast`'s single-level recipe). Counter "energy": E at the
-// end, kappa_NN µm^2; the time is the wall time of the relaxation alone.
+// cast gel annealed by 300 sweeps of `fast`'s schedule, proposals and trial mix at its initial
+// ranges, held fixed). Counter "energy": E at the end, kappa_NN µm^2; the time is the wall time
+// of the relaxation alone.
 const State& annealed_pillar() {
   static const State annealed = [] {
     const Model& m = pillar_model();
