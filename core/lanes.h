@@ -161,21 +161,16 @@ CONDOR_LANES_INLINE Doubles exp_nonpositive(Doubles x) {
   const Doubles t = x * kLog2e + kShifter;
   const Doubles n = t - kShifter;
   const Doubles r = (x - n * kLn2Hi) - n * kLn2Lo;
-  // Horner, 1/13! ... 1/1!, 1.
-  Doubles p = broadcast(1.0 / 6227020800.0);
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  // Estrin's scheme, a shorter dependency chain than Horner's: pairs c_k + c_k+1 r of the Taylor
+  // coefficients c_k = 1/k!, joined with r^2, r^4, r^8.
+  const Doubles r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const Doubles p01 = 1.0 + r, p23 = 0.5 + r * (1.0 / 6.0);
+  const Doubles p45 = 1.0 / 24.0 + r * (1.0 / 120.0), p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+  const Doubles p89 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+  const Doubles p1011 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+  const Doubles p1213 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const Doubles q0 = p01 + r2 * p23, q1 = p45 + r2 * p67, q2 = p89 + r2 * p1011;
+  const Doubles p = (q0 + r4 * q1) + r8 * (q2 + r4 * p1213);
   // 2^n from the low bits of t, which hold n (-1010 <= n <= 0) in two's complement.
   const Words two_n = (as_words(t) + 1023) << 52;
   return p * as_doubles(two_n);
@@ -190,35 +185,27 @@ CONDOR_LANES_INLINE void split_uniforms(Words w, Doubles& high, Doubles& low) {
 }
 
 /// tan(pi v) for v in (-1/2, 1/2): the standard Cauchy variate of inverse CDF at u = v + 1/2
-/// (no rejection loop, so all lanes finish together). Exactly odd in v. 1 ulp of the argument
-/// reduction y = pi min(|v|, 1/2 - |v|) <= pi/4 (1/2 - |v| is exact for |v| >= 1/4) and the
-/// Taylor series of sin y (to y^15) and cos y (to y^16), both truncated below 6e-17; then
-/// tan = sin / cos, or cos / sin for |v| > 1/4. Within 6e-16 relative of tan(pi v).
+/// (no rejection loop, so all lanes finish together). Exactly odd in v. The argument reduction
+/// y = pi min(|v|, 1/2 - |v|) <= pi/4 (1/2 - |v| is exact for |v| >= 1/4) rounds by 1/2 ulp; then
+/// the eighth convergent of Lambert's continued fraction, tan y = y P(y^2) / Q(y^2) with integer
+/// coefficients (relative error below 9e-19 for y <= pi/4), written as
+/// tan y = y + y t N(t) / Q(t), N = (P - Q) / t, so that the leading term is exact; for
+/// |v| > 1/4, cot y = Q / (y (Q + t N)). Within 2 ulp of tan(pi v) (tested against long double).
 CONDOR_LANES_INLINE Doubles tan_pi(Doubles v) {
   const Masks negative = v < 0.0;
   const Doubles av = select(negative, -v, v);
   const Masks far = av > 0.25;
   const Doubles y = 3.14159265358979323846 * select(far, 0.5 - av, av);
-  const Doubles y2 = y * y;
-  Doubles sin = broadcast(-1.0 / 1307674368000.0);  // -1/15!
-  sin = sin * y2 + 1.0 / 6227020800.0;
-  sin = sin * y2 - 1.0 / 39916800.0;
-  sin = sin * y2 + 1.0 / 362880.0;
-  sin = sin * y2 - 1.0 / 5040.0;
-  sin = sin * y2 + 1.0 / 120.0;
-  sin = sin * y2 - 1.0 / 6.0;
-  sin = (sin * y2 + 1.0) * y;
-  Doubles cos = broadcast(1.0 / 20922789888000.0);  // 1/16!
-  cos = cos * y2 - 1.0 / 87178291200.0;
-  cos = cos * y2 + 1.0 / 479001600.0;
-  cos = cos * y2 - 1.0 / 3628800.0;
-  cos = cos * y2 + 1.0 / 40320.0;
-  cos = cos * y2 - 1.0 / 720.0;
-  cos = cos * y2 + 1.0 / 24.0;
-  cos = cos * y2 - 0.5;
-  cos = cos * y2 + 1.0;
-  const Doubles t = select(far, cos, sin) / select(far, sin, cos);
-  return select(negative, -t, t);
+  const Doubles t = y * y, t2 = t * t;
+  // N(t) = 11486475 - 810810 t + 12870 t^2 - 44 t^3,
+  // Q(t) = 34459425 - 16216200 t + 945945 t^2 - 13860 t^3 + 45 t^4 (Estrin's scheme).
+  const Doubles n = (11486475.0 - 810810.0 * t) + t2 * (12870.0 - 44.0 * t);
+  const Doubles q =
+      ((34459425.0 - 16216200.0 * t) + t2 * (945945.0 - 13860.0 * t)) + 45.0 * (t2 * t2);
+  const Doubles tn = t * n;
+  const Doubles ratio = select(far, q, y * tn) / select(far, y * (q + tn), q);
+  const Doubles r = select(far, ratio, y + ratio);
+  return select(negative, -r, r);
 }
 
 #undef CONDOR_LANES_INLINE

@@ -189,6 +189,8 @@ kernel::Input slot_input(const SlotTable& T) {
     in.half_k[k] = T.half_k[k];
     in.rest_length[k] = T.rest_length[k];
     in.half_l0_delta[k] = T.half_l0_delta[k];
+    in.root_half_k[k] = std::sqrt(T.half_k[k]);
+    in.root_half_k_l0_delta[k] = in.root_half_k[k] * T.half_l0_delta[k];
   }
   in.uniform_delta = T.uniform_delta;
   in.cells = T.kind_bits.size();
@@ -215,7 +217,7 @@ kernel::Input kernel_input(const AnnealPlan& plan, const SweepParams& p, double*
   }
   in.mask_inv_voxel = mask.inv_voxel();
   in.penalty = m.penalty;
-  in.eta = p.eta;
+  in.inv_eta = 1.0 / p.eta;
   in.cauchy = p.proposal == Proposal::cauchy;
   in.three_scales = p.three_scales;
   in.max_position_step = p.max_position_step;

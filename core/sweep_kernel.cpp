@@ -56,14 +56,16 @@ struct LaneNeighbourhood {
   alignas(64) double x[kSlots][kWidth], y[kSlots][kWidth], z[kSlots][kWidth];
   alignas(64) double sx[kSlots][kWidth], sy[kSlots][kWidth], sz[kSlots][kWidth];
   alignas(64) double l0[kSlots][kWidth];
-  alignas(64) double half_k[kSlots][kWidth];    // kappa_ij / 2
-  alignas(64) double half_l0d[kSlots][kWidth];  // l0_ij Delta_ij / 2
+  alignas(64) double root_k[kSlots][kWidth];  // sqrt(kappa_ij / 2)
+  alignas(64) double b[kSlots][kWidth];       // sqrt(kappa_ij / 2) l0_ij Delta_ij / 2
 };
 
 // What does not depend on a cell's own orientation, for its current position. With
 // l^ = l / |l| and c = l^ . s, spring_energy's residual is
-//   r = |l| - l_u = (|l| - l0 + l0 Delta/2 (2 - c_j^2)) - (l0 Delta / 2) c_i^2 = a - b c_i^2,
-// so an orientation-only trial costs a dot product per spring and no sqrt.
+//   r = |l| - l_u = (|l| - l0 + l0 Delta/2 (2 - c_j^2)) - (l0 Delta / 2) c_i^2,
+// and the spring's energy kappa r^2 / 2 = (a - b c_i^2)^2 with sqrt(kappa / 2) folded into
+//   a = sqrt(kappa / 2) (|l| - l0 + l0 Delta/2 (2 - c_j^2)),  b = sqrt(kappa / 2) l0 Delta / 2,
+// so an orientation-only trial costs a dot product and three multiplies per spring and no sqrt.
 struct LaneCache {
   alignas(64) double hx[kSlots][kWidth], hy[kSlots][kWidth], hz[kSlots][kWidth];  // l^
   alignas(64) double a[kSlots][kWidth];
@@ -182,7 +184,7 @@ CONDOR_SWEEP_INLINE void gather(const Input& in, const CellIndex* cells, LaneNei
   if (in.delta != nullptr) {
     for (int l = 0; l < kWidth; ++l) {
       const double* delta = in.delta + std::size_t(cells[l]) * kSlotStride;
-      for (int n = 0; n < kSlots; ++n) nb.half_l0d[n][l] = delta[n];  // scaled below
+      for (int n = 0; n < kSlots; ++n) nb.b[n][l] = delta[n];  // scaled below
     }
   }
   const Words one = lanes::broadcast_word(1);
@@ -190,10 +192,11 @@ CONDOR_SWEEP_INLINE void gather(const Input& in, const CellIndex* cells, LaneNei
     const Masks nearest = ((bits >> n) & one) != 0;
     const Masks next_nearest = ((bits >> (32 + n)) & one) != 0;
     const Doubles l0 = by_kind(nearest, next_nearest, in.rest_length);
+    const Doubles root_k = by_kind(nearest, next_nearest, in.root_half_k);
     store(nb.l0[n], l0);
-    store(nb.half_k[n], by_kind(nearest, next_nearest, in.half_k));
-    store(nb.half_l0d[n], in.delta == nullptr ? by_kind(nearest, next_nearest, in.half_l0_delta)
-                                              : 0.5 * l0 * load(nb.half_l0d[n]));
+    store(nb.root_k[n], root_k);
+    store(nb.b[n], in.delta == nullptr ? by_kind(nearest, next_nearest, in.root_half_k_l0_delta)
+                                       : root_k * (0.5 * l0 * load(nb.b[n])));
   }
 }
 
@@ -214,10 +217,10 @@ CONDOR_SWEEP_INLINE Doubles energy_from_cache(const LaneNeighbourhood& __restric
     const Doubles c0 = load(sc.hx[n]) * q.x + load(sc.hy[n]) * q.y + load(sc.hz[n]) * q.z;
     const Doubles c1 =
         load(sc.hx[n + 1]) * q.x + load(sc.hy[n + 1]) * q.y + load(sc.hz[n + 1]) * q.z;
-    const Doubles r0 = load(sc.a[n]) - load(nb.half_l0d[n]) * (c0 * c0);
-    const Doubles r1 = load(sc.a[n + 1]) - load(nb.half_l0d[n + 1]) * (c1 * c1);
-    even += load(nb.half_k[n]) * (r0 * r0);
-    odd += load(nb.half_k[n + 1]) * (r1 * r1);
+    const Doubles r0 = load(sc.a[n]) - load(nb.b[n]) * (c0 * c0);
+    const Doubles r1 = load(sc.a[n + 1]) - load(nb.b[n + 1]) * (c1 * c1);
+    even += r0 * r0;
+    odd += r1 * r1;
   }
   return start + (even + odd);
 }
@@ -235,18 +238,7 @@ CONDOR_SWEEP_INLINE void fill_cache(const LaneNeighbourhood& __restrict nb, cons
     store(sc.hx[n], hx);
     store(sc.hy[n], hy);
     store(sc.hz[n], hz);
-    store(sc.a[n], (len - load(nb.l0[n])) + load(nb.half_l0d[n]) * (2.0 - cj * cj));
-  }
-}
-
-// cur[slot] <- m ? trial[slot] : cur[slot], after the lanes of m took their trial position.
-CONDOR_SWEEP_INLINE void keep_trial_cache(Masks m, const LaneCache& __restrict trial,
-                                          LaneCache& __restrict cur) {
-  for (int n = 0; n < kSlots; ++n) {
-    store(cur.hx[n], lanes::select(m, load(trial.hx[n]), load(cur.hx[n])));
-    store(cur.hy[n], lanes::select(m, load(trial.hy[n]), load(cur.hy[n])));
-    store(cur.hz[n], lanes::select(m, load(trial.hz[n]), load(cur.hz[n])));
-    store(cur.a[n], lanes::select(m, load(trial.a[n]), load(cur.a[n])));
+    store(sc.a[n], load(nb.root_k[n]) * (len - load(nb.l0[n])) + load(nb.b[n]) * (2.0 - cj * cj));
   }
 }
 
@@ -290,27 +282,18 @@ CONDOR_SWEEP_INLINE Doubles angular_step(Doubles u, bool cauchy, const ScaledRan
   return k.pick(r.range) * lanes::tan_pi(v);
 }
 
-// A direction uniform on the unit sphere (Marsaglia 1972: (u, v) uniform in the unit disc,
-// S = u^2 + v^2, w = (2u sqrt(1 - S), 2v sqrt(1 - S), 1 - 2S)), two candidates per round, so
-// that a lane repeats with probability (1 - pi/4)^2 = 4.6%.
+// A direction uniform on the unit sphere from one draw, with no rejection loop (one would make
+// all lanes wait for the slowest): z uniform in (-1, 1), since the sphere's area is uniform in z
+// (Archimedes), and the azimuth phi = 2 pi v, v uniform in (-1/2, 1/2), whose cosine and sine
+// come from t = tan(phi / 2) = tan(pi v) as (1 - t^2, 2 t) / (1 + t^2).
 CONDOR_SWEEP_INLINE LanePoints unit_direction(Rngs& rng, Masks m) {
-  LanePoints w{lanes::broadcast(0.0), lanes::broadcast(0.0), lanes::broadcast(1.0)};
-  Masks need = m;
-  while (lanes::any(need)) {
-    Doubles u1, v1, u2, v2;
-    lanes::split_uniforms(rng.next(need), u1, v1);
-    lanes::split_uniforms(rng.next(need), u2, v2);
-    u1 = 2.0 * u1 - 1.0, v1 = 2.0 * v1 - 1.0, u2 = 2.0 * u2 - 1.0, v2 = 2.0 * v2 - 1.0;
-    const Doubles s1 = u1 * u1 + v1 * v1, s2 = u2 * u2 + v2 * v2;
-    const Masks ok1 = s1 < 1.0, ok2 = s2 < 1.0;
-    const Doubles u = lanes::select(ok1, u1, u2), v = lanes::select(ok1, v1, v2);
-    const Doubles sq = lanes::select(ok1, s1, s2);
-    const Doubles f = 2.0 * lane_sqrt(lanes::select(ok1 | ok2, 1.0 - sq, lanes::broadcast(0.0)));
-    const Masks done = need & (ok1 | ok2);
-    w = select(done, LanePoints{f * u, f * v, 1.0 - 2.0 * sq}, w);
-    need &= ~done;
-  }
-  return w;
+  Doubles uz, uv;
+  lanes::split_uniforms(rng.next(m), uz, uv);
+  const Doubles z = 2.0 * uz - 1.0;  // exact
+  const Doubles t = lanes::tan_pi(uv - 0.5);
+  const Doubles t2 = t * t;
+  const Doubles f = lane_sqrt((1.0 - z) * (1.0 + z)) / (1.0 + t2);  // sqrt(1 - z^2) / (1 + t^2)
+  return {f * (1.0 - t2), f * (2.0 * t), z};
 }
 
 // s' = normalise(s + a w), w uniform on the unit sphere: both angles of the paper's update at
@@ -319,7 +302,8 @@ CONDOR_SWEEP_INLINE LanePoints unit_direction(Rngs& rng, Masks m) {
 CONDOR_SWEEP_INLINE LanePoints turned(const LanePoints& s, Doubles a, const LanePoints& w) {
   const LanePoints t{s.x + a * w.x, s.y + a * w.y, s.z + a * w.z};
   const Doubles norm = lane_sqrt(t.x * t.x + t.y * t.y + t.z * t.z);
-  return select(norm > 0.0, LanePoints{t.x / norm, t.y / norm, t.z / norm}, s);
+  const Doubles inv = 1.0 / norm;  // not read where norm = 0
+  return select(norm > 0.0, LanePoints{t.x * inv, t.y * inv, t.z * inv}, s);
 }
 
 // x + d for the lanes of m: the lanes' scales and d_x from one draw, d_y and d_z from another.
@@ -379,14 +363,14 @@ CONDOR_SWEEP_INLINE Doubles pen(const Input& in, const LanePoints& x, Masks m) {
   return lanes::select(m & ~(on & inside), lanes::broadcast(in.penalty), zero);
 }
 
-// Metropolis for the lanes of m: draws u only for a lane whose energy rises (as the scalar
-// rule), accepts when dE <= 0 or u < exp(-dE / eta). A NaN dE is rejected.
+// Metropolis for the lanes of m: accepts when dE <= 0 or u < exp(-dE / eta), with u drawn for
+// every lane of m, so that a lane's later draws do not depend on this outcome and the next trial's
+// proposal need not wait for it. A NaN dE is rejected.
 CONDOR_SWEEP_INLINE Masks accept(const Input& in, Rngs& rng, Masks m, Doubles e_new, Doubles e) {
   const Doubles de = e_new - e;
-  const Masks rises = m & (de > 0.0);
-  const Doubles u = rng.uniform(rises);
-  const Doubles boltzmann = lanes::exp_nonpositive(-de / in.eta);
-  return m & ((de <= 0.0) | (rises & (u < boltzmann)));
+  const Doubles u = rng.uniform(m);
+  const Doubles boltzmann = lanes::exp_nonpositive(-de * in.inv_eta);
+  return m & ((de <= 0.0) | (u < boltzmann));
 }
 
 // The cells of one kernel call, one per lane: lane l holds cells[l] for l < count; an idle lane
@@ -416,11 +400,12 @@ CONDOR_SWEEP_INLINE LaneCells take_cells(const Input& in, const CellIndex* cells
 }
 
 // Visit up to kWidth cells of one colour at once, one per lane, each with its trials in the
-// fixed order position, orientation, both. The cells share no spring, so each lane's result is
-// that of a visit of its cell alone; lanes from `count` on are idle.
+// fixed order orientation, position, both: the orientation trials first, while the spring cache
+// holds the cell's own position, so a position trial can overwrite it. The cells share no spring,
+// so each lane's result is that of a visit of its cell alone; lanes from `count` on are idle.
 CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int count, Counts& counts) {
   LaneNeighbourhood nb;
-  LaneCache cur, trial;
+  LaneCache cache;
   LaneCells lc = take_cells(in, cells, count, in.seed,
                             [&](CellIndex c) { return stream_id(in.sweep, std::uint64_t(c)); });
   const CellIndex* lane_cells = lc.cells;
@@ -429,16 +414,27 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
   const Masks all = lc.all, movable = lc.movable;
   const Masks fixed = all & ~movable;
   gather(in, lane_cells, nb);
-  fill_cache(nb, x, cur);
-  Doubles pen_x = pen(in, x, all);
-  Doubles e = energy_from_cache(nb, cur, s, pen_x);
+  fill_cache(nb, x, cache);
+  const Doubles pen_x = pen(in, x, all);
+  Doubles e = energy_from_cache(nb, cache, s, pen_x);
   const auto tally = [&](int kind, Masks tried, Masks ok) __attribute__((always_inline)) {
     counts.trials[kind] += std::uint64_t(lanes::count(tried));
     counts.accepted[kind] += std::uint64_t(lanes::count(ok));
   };
 
+  // Orientation trials: a movable cell's own, and a fixed cell's instead of its both trials.
+  for (int t = 0; t < in.trials[1] + in.trials[2]; ++t) {
+    const Masks m = t < in.trials[1] ? all : fixed;
+    if (!lanes::any(m)) break;
+    const LanePoints s_new = orientation_trial(in, rng, m, s);
+    const Doubles e_new = energy_from_cache(nb, cache, s_new, pen_x);
+    const Masks ok = accept(in, rng, m, e_new, e);
+    tally(kOrientation, m, ok);
+    s = select(ok, s_new, s);
+    e = lanes::select(ok, e_new, e);
+  }
   // A position trial of the movable lanes, with `turn` also an orientation change (a "both"
-  // trial): one scale for both changes.
+  // trial): one scale for both changes. The cache then holds the trial position.
   const auto position_trial = [&](bool turn, int kind) __attribute__((always_inline)) {
     LaneScales k;
     const LanePoints x_new = trial_position(in, rng, movable, x, k);
@@ -449,29 +445,15 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
       s_new = trial_orientation(in, rng, movable, s, u, k);
     }
     const Doubles pen_new = pen(in, x_new, movable);
-    fill_cache(nb, x_new, trial);
-    const Doubles e_new = energy_from_cache(nb, trial, s_new, pen_new);
+    fill_cache(nb, x_new, cache);
+    const Doubles e_new = energy_from_cache(nb, cache, s_new, pen_new);
     const Masks ok = accept(in, rng, movable, e_new, e);
     tally(kind, movable, ok);
     x = select(ok, x_new, x);
     s = select(ok, s_new, s);
-    pen_x = lanes::select(ok, pen_new, pen_x);
     e = lanes::select(ok, e_new, e);
-    // Only the orientation trials, which follow the position trials, read the cache.
-    if (kind == kPosition && in.trials[1] > 0) keep_trial_cache(ok, trial, cur);
   };
   for (int t = 0; t < in.trials[0] && lanes::any(movable); ++t) position_trial(false, kPosition);
-  // Orientation trials: a movable cell's own, and a fixed cell's instead of its both trials.
-  for (int t = 0; t < in.trials[1] + in.trials[2]; ++t) {
-    const Masks m = t < in.trials[1] ? all : fixed;
-    if (!lanes::any(m)) break;
-    const LanePoints s_new = orientation_trial(in, rng, m, s);
-    const Doubles e_new = energy_from_cache(nb, cur, s_new, pen_x);
-    const Masks ok = accept(in, rng, m, e_new, e);
-    tally(kOrientation, m, ok);
-    s = select(ok, s_new, s);
-    e = lanes::select(ok, e_new, e);
-  }
   for (int t = 0; t < in.trials[2] && lanes::any(movable); ++t) position_trial(true, kBoth);
   x = {lanes::opaque(x.x), lanes::opaque(x.y), lanes::opaque(x.z)};
   s = {lanes::opaque(s.x), lanes::opaque(s.y), lanes::opaque(s.z)};
@@ -487,8 +469,29 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
   }
 }
 
+// Prefetches of the rows and slot-table entries the visit of cells[0..n) will read.
+CONDOR_SWEEP_INLINE void prefetch_slots(const Input& in, const CellIndex* cells, std::size_t n) {
+  for (std::size_t l = 0; l < n; ++l) {
+    const CellIndex* nb = in.neighbour + std::size_t(cells[l]) * kSlotStride;
+    __builtin_prefetch(nb);
+    __builtin_prefetch(nb + kSlotStride - 1);
+  }
+}
+CONDOR_SWEEP_INLINE void prefetch_rows(const Input& in, const CellIndex* cells, std::size_t n) {
+  for (std::size_t l = 0; l < n; ++l) {
+    const CellIndex* nb = in.neighbour + std::size_t(cells[l]) * kSlotStride;
+    __builtin_prefetch(in.rows + kRowDoubles * std::size_t(cells[l]));
+    for (int s = 0; s < kSlots; ++s) __builtin_prefetch(in.rows + kRowDoubles * std::size_t(nb[s]));
+  }
+}
+
 void visit_cells(const Input& in, const CellIndex* cells, std::size_t count, Counts& counts) {
   for (std::size_t i = 0; i < count; i += kWidth) {
+    const auto ahead = [&](std::size_t j) {
+      return j < count ? (count - j < kWidth ? count - j : std::size_t(kWidth)) : 0;
+    };
+    prefetch_slots(in, cells + i + 2 * kWidth, ahead(i + 2 * kWidth));
+    prefetch_rows(in, cells + i + kWidth, ahead(i + kWidth));
     visit(in, cells + i, count - i < std::size_t(kWidth) ? int(count - i) : kWidth, counts);
   }
 }

@@ -40,8 +40,10 @@ struct Input {
   const std::uint64_t* kind_bits;  ///< #cells
   const double* delta;             ///< #cells * kSlotStride, or null when Delta is uniform
   double half_k[3], rest_length[3], half_l0_delta[3];  ///< per slot kind
-  double uniform_delta;                                ///< Delta when `delta` is null
-  const std::uint8_t* fixed;                           ///< #cells: 1 = tethered
+  /// Per slot kind: sqrt(half_k) and, when Delta is uniform, sqrt(half_k) half_l0_delta.
+  double root_half_k[3], root_half_k_l0_delta[3];
+  double uniform_delta;       ///< Delta when `delta` is null
+  const std::uint8_t* fixed;  ///< #cells: 1 = tethered
   // The working-area mask (core/working_area_mask.h) and its penalty.
   bool mask_everywhere;
   const std::uint64_t* mask_bits;
@@ -50,8 +52,8 @@ struct Input {
   std::uint64_t mask_dims[3];
   double penalty;
   // The sweep's parameters (core/sweep.h, SweepParams).
-  double eta;
-  bool cauchy;  ///< Cauchy proposals, else step
+  double inv_eta;  ///< 1 / eta
+  bool cauchy;     ///< Cauchy proposals, else step
   bool three_scales;
   double max_position_step;
   ScaledRanges position, orientation;

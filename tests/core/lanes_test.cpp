@@ -103,23 +103,23 @@ TEST(Lanes, ExpNonpositiveEdgeCases) {
   EXPECT_EQ(e[7], 1.0) << "clamped at 0";
 }
 
-TEST(Lanes, TanPiIsOddAndWithinFourUlpOfTan) {
-  // Where tan(pi v) in double is itself accurate (|v| <= 0.4: the argument pi v rounds by
-  // 1.1e-16 relative and tan's condition number there is < 4), tan_pi agrees to 4 ulp; it is
-  // exactly odd, and finite up to the grid's extreme v = +-(1/2 - 2^-33).
+TEST(Lanes, TanPiIsOddAndWithinTwoAndAHalfUlpOfTan) {
+  // Against tan(pi v) in long double (64-bit significand: the argument and tanl round far below
+  // a double ulp), over the whole range that matters, |v| < 0.4995; exactly odd, and finite up to
+  // the grid's extreme v = +-(1/2 - 2^-33).
   double worst = 0.0;
   Rng rng(5, 0);
   for (int k = 0; k < 20000; ++k) {
     Doubles v;
-    for (int l = 0; l < kWidth; ++l) v[l] = 0.8 * (rng.uniform() - 0.5);
+    for (int l = 0; l < kWidth; ++l) v[l] = 0.999 * (rng.uniform() - 0.5);
     const Doubles t = tan_pi(v), t_neg = tan_pi(-v);
     for (int l = 0; l < kWidth; ++l) {
       ASSERT_EQ(t_neg[l], -t[l]);
-      const double ref = std::tan(3.14159265358979323846 * v[l]);
-      if (ref != 0.0) worst = std::max(worst, std::abs(t[l] - ref) / std::abs(ref));
+      const long double ref = std::tan(3.141592653589793238462643383279502884L * (long double)v[l]);
+      if (ref != 0.0L) worst = std::max(worst, double(std::abs((t[l] - ref) / ref)));
     }
   }
-  EXPECT_LT(worst, 4.0 * std::numeric_limits<double>::epsilon());
+  EXPECT_LT(worst, 2.5 * std::numeric_limits<double>::epsilon());
   const double edge = 0.5 - 0x1.0p-33;
   const std::vector<double> t = lane_map({edge, -edge, 0.25, -0.25, 0.0, 0.125, 0.375, 1e-9},
                                          [](Doubles v) { return tan_pi(v); });

@@ -1,5 +1,6 @@
 #include "core/sweep.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
@@ -239,6 +240,55 @@ TEST_F(SweepOnPillarBox, PositionProposalsFollowTheirTruncatedDistributions) {
   p.proposal = Proposal::step;
   const auto uniform = [&](double d) { return std::clamp(d / r + 0.5, 0.0, 1.0); };
   EXPECT_LT(ks_distance(displacements(p), uniform), critical);
+}
+
+TEST_F(SweepOnPillarBox, OrientationProposalsAreIsotropic) {
+  // Hot sweep (every trial accepted), one orientation trial per cell, one range: each cell's new
+  // orientation is s' = normalise(s + a w) with w drawn uniformly on the sphere. (1) With a
+  // Cauchy range of 1e9 rad, s' is w to 1e-9: s'_z and the azimuth of s' are uniform on [-1, 1]
+  // and (-pi, pi] (Archimedes), over four sweeps. (2) With a step range of 1 rad, the azimuth of s'
+  // about s is uniform, whatever s: the proposal is symmetric about the current orientation. KS
+  // critical value at 0.1%: 1.95 / sqrt(n).
+  const AnnealPlan plan = make_anneal_plan(model);
+  const State start = cast_state(model.lattice, 4);
+  SweepParams p;
+  p.eta = 1e300;
+  p.three_scales = false;
+  p.trials = {0, 1, 0};
+  p.proposal = Proposal::cauchy;
+  p.orientation_range = 1e9;
+  State s = start;
+  std::vector<double> z, azimuth;
+  for (p.sweep = 0; p.sweep < 4; ++p.sweep) {  // each sweep draws every s' afresh
+    sweep(plan, s, p);
+    for (Index c = 0; c < s.orientations.rows(); ++c) {
+      z.push_back(s.orientations(c, 2));
+      azimuth.push_back(std::atan2(s.orientations(c, 1), s.orientations(c, 0)));
+    }
+  }
+  const double critical = 1.95 / std::sqrt(double(z.size()));
+  const double pi = std::numbers::pi;
+  EXPECT_LT(ks_distance(z, [](double v) { return std::clamp(0.5 * (v + 1.0), 0.0, 1.0); }),
+            critical);
+  const auto uniform_angle = [&](double v) { return std::clamp((v + pi) / (2.0 * pi), 0.0, 1.0); };
+  EXPECT_LT(ks_distance(azimuth, uniform_angle), critical);
+  // Power: a law on the same support that is not uniform in z is far off.
+  const auto not_uniform = [&](double v) {
+    return std::clamp(0.5 * (1.0 + std::sin(0.5 * pi * v)), 0.0, 1.0);
+  };
+  EXPECT_GT(ks_distance(z, not_uniform), 3.0 * critical);
+
+  p.proposal = Proposal::step;
+  p.orientation_range = 1.0;
+  s = start;
+  sweep(plan, s, p);
+  std::vector<double> about;
+  for (Index c = 0; c < s.orientations.rows(); ++c) {
+    const Vec3 s0 = start.orientations.row(c).transpose(), s1 = s.orientations.row(c).transpose();
+    const Vec3 e1 = s0.unitOrthogonal(), e2 = s0.cross(e1);
+    about.push_back(std::atan2(s1.dot(e2), s1.dot(e1)));
+  }
+  EXPECT_LT(ks_distance(about, uniform_angle), 1.95 / std::sqrt(double(about.size())));
 }
 
 TEST_F(SweepOnPillarBox, ResultDoesNotDependOnWhichCellsShareAVector) {
