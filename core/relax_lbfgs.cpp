@@ -199,8 +199,8 @@ RelaxResult relax_lbfgs(const Model& model, const SlotTable& slots, State& state
   };
 
   // The trial state state + t d into the rows, except that a cell that would leave the working
-  // area keeps its position; the change actually made (u = l0 s) goes to the history slot of the
-  // next pair. Returns the number of trial cells outside the working area.
+  // area slides along its walls (step_along_walls); the change actually made (u = l0 s) goes to
+  // the history slot of the next pair. Returns the number of trial cells outside the working area.
   std::vector<std::size_t> outside_of_chunk;
   auto take_step = [&](double t, Pair& step) {
     outside_of_chunk.assign(chunks_of(n, kCellChunk), 0);
@@ -214,7 +214,8 @@ RelaxResult relax_lbfgs(const Model& model, const SlotTable& slots, State& state
         const Vec3 x_new = x + t * dx;
         const bool was_inside = model.working_area.inside(x);
         const bool now_inside = model.working_area.inside(x_new);
-        const Vec3 x_taken = was_inside && !now_inside ? x : x_new;
+        const Vec3 x_taken =
+            was_inside && !now_inside ? step_along_walls(model.working_area, x, x_new) : x_new;
         outside += was_inside || now_inside ? 0 : 1;
         const Vec3 s = state.orientations.row(r).transpose();
         const Vec3 du(static_cast<double>(d[half + 3 * c]),

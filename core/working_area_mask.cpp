@@ -83,4 +83,18 @@ double WorkingAreaMask::inside_volume() const {
   return double(n) * voxel_ * voxel_ * voxel_;
 }
 
+Vec3 step_along_walls(const WorkingAreaMask& mask, const Vec3& from, const Vec3& to) {
+  for (int drop = 0; drop < 3; ++drop) {
+    Vec3 p = to;
+    p[drop] = from[drop];
+    if (mask.inside(p)) return p;
+  }
+  for (int keep = 0; keep < 3; ++keep) {
+    Vec3 p = from;
+    p[keep] = to[keep];
+    if (mask.inside(p)) return p;
+  }
+  return from;
+}
+
 }  // namespace condor

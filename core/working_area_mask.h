@@ -65,4 +65,10 @@ class WorkingAreaMask {
   std::vector<std::uint64_t> bits_;
 };
 
+/// Where a step from `from` (inside) towards `to` (outside) ends at the mask's walls: `to` with
+/// one Cartesian component reset to `from`'s, or else two, the first in x, y, z order that is
+/// inside; else `from`. The walls of a voxel mask are axis planes, so a point at a wall slides
+/// along it instead of stopping, as a projected-gradient method does at an active bound.
+Vec3 step_along_walls(const WorkingAreaMask& mask, const Vec3& from, const Vec3& to);
+
 }  // namespace condor

@@ -1,10 +1,13 @@
 #include "core/relaxer.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <ostream>
 
 #include "core/analytic_region.h"
@@ -280,6 +283,37 @@ TEST_P(Relax, EnergyToleranceStopsOnceTheEnergySettles) {
   EXPECT_GE(b.energy, a.energy);
   // A test, not a bound: the energy still to come is not limited by the last 256 steps' drop.
   EXPECT_LT(b.energy - a.energy, 1e-2 * std::abs(a.energy));
+}
+
+TEST_P(Relax, ALatticePressedOnTheWallsSlidesBackToRest) {
+  // Delta = 0 in a box that the rest lattice fits only in its cast pose: the cast lattice turned
+  // by 4 degrees about z and squeezed by 8% towards the box's centre, so that every cell is inside
+  // but the turned rest lattice is not. The only E = 0 states turn back, which the cells at the
+  // walls can do only by sliding along them (step_along_walls). Stopping them whole at the walls,
+  // as both methods did until the eighth pass, left them at 5-10% of the start energy after
+  // 20000 iterations; sliding, they converge in a few hundred.
+  const auto region = testing::small_box(100.0, 4, 4, 3);
+  const Model m = make_model(region, testing::params(100.0, 0.0));
+  State pressed = cast_state(m.lattice, 4);
+  const Vec3 centre = region.bounds().centre();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(4.0 * std::numbers::pi / 180.0, Vec3::UnitZ()).toRotationMatrix();
+  for (Eigen::Index c = 0; c < pressed.positions.rows(); ++c) {
+    const Vec3 x = centre + 0.92 * turn * (pressed.positions.row(c).transpose() - centre);
+    ASSERT_TRUE(m.working_area.inside(x)) << "cell " << c;
+    pressed.positions.row(c) = x.transpose();
+  }
+  const double e0 = total_energy(m, pressed);
+  ASSERT_GT(e0, 0.0);
+  State s = pressed;
+  RelaxOptions opt;
+  opt.method = GetParam();
+  opt.max_iterations = 20000;
+  opt.force_tolerance = 1e-7;
+  const RelaxResult r = relax(m, s, opt);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.energy, 1e-10 * e0);
+  EXPECT_EQ(energy_parts(m, s).cells_outside, 0u);
 }
 
 TEST(RelaxLbfgs, ReachesTheRelaxedBlockInFewerIterationsThanFire) {

@@ -51,5 +51,23 @@ TEST(WorkingAreaMask, BadVoxelIsRefused) {
   EXPECT_THROW(WorkingAreaMask::sample(well, 1e-4), InvalidInput);  // > 2^34 voxels
 }
 
+TEST(WorkingAreaMask, StepAlongWallsSlidesAlongTheWallsItMeets) {
+  // The box [0, 100]^3 µm in 1 µm voxels. A step that crosses one wall keeps its components
+  // along that wall; one that leaves through an edge keeps the component along the edge; one
+  // through a corner keeps nothing.
+  const BoxRegion box(Aabb{Vec3(0, 0, 0), Vec3(100, 100, 100)});
+  const WorkingAreaMask m = WorkingAreaMask::sample(box, 1.0);
+  const Vec3 from(99.0, 50.0, 99.0);
+  EXPECT_EQ(step_along_walls(m, from, Vec3(103.0, 52.0, 98.0)), Vec3(99.0, 52.0, 98.0));
+  EXPECT_EQ(step_along_walls(m, from, Vec3(103.0, 52.0, 104.0)), Vec3(99.0, 52.0, 99.0));
+  EXPECT_EQ(step_along_walls(m, Vec3(99.0, 99.0, 99.0), Vec3(103.0, 104.0, 105.0)),
+            Vec3(99.0, 99.0, 99.0));
+  EXPECT_EQ(step_along_walls(m, Vec3(1.0, 50.0, 50.0), Vec3(-2.0, 60.0, 40.0)),
+            Vec3(1.0, 60.0, 40.0));
+  // A NaN step stays where it was.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(step_along_walls(m, from, Vec3(nan, nan, nan)), from);
+}
+
 }  // namespace
 }  // namespace condor
