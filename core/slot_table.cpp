@@ -48,6 +48,12 @@ SlotTable make_slot_table(const Lattice& L) {
     }
     t.kind_bits[c] = bits;
   });
+  for (std::size_t c = 0; c < n; ++c) {
+    if (L.neighbour_count[c] == kMaxNeighbours) {
+      t.full_kind_bits = t.kind_bits[c];
+      break;
+    }
+  }
   return t;
 }
 

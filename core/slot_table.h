@@ -33,6 +33,10 @@ struct SlotTable {
   /// 32 + q when it is a next-nearest one (neither: padding). One word per cell lets the lane
   /// kernel form a slot's kind masks for a vector of cells with a shift.
   std::vector<std::uint64_t> kind_bits;
+  /// The kind_bits of a cell with all kMaxNeighbours springs (0 if there is none): every such
+  /// cell has the same, since slots keep the lattice's order. Most cells of a lattice have it,
+  /// and the lane kernel takes a shorter path for a vector of them.
+  std::uint64_t full_kind_bits = 0;
   /// Delta_ij per slot, #cells * kSlotsPadded (0 in padding); empty when every spring has
   /// uniform_delta.
   std::vector<double> delta;

@@ -193,6 +193,16 @@ kernel::Input slot_input(const SlotTable& T) {
     in.root_half_k_l0_delta[k] = in.root_half_k[k] * T.half_l0_delta[k];
   }
   in.uniform_delta = T.uniform_delta;
+  in.full_kind_bits = T.full_kind_bits;
+  for (int q = 0; q < kernel::kSlots; ++q) {
+    const int k = (T.full_kind_bits >> q) & 1u          ? kSlotNearest
+                  : (T.full_kind_bits >> (32 + q)) & 1u ? kSlotNextNearest
+                                                        : kSlotEmpty;
+    in.full_kind[q] = k;
+    in.full_l0[q] = in.rest_length[k];
+    in.full_root_k[q] = in.root_half_k[k];
+    in.full_b[q] = in.root_half_k_l0_delta[k];
+  }
   in.cells = T.kind_bits.size();
   return in;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 
 #include "core/error.h"
 #include "core/model.h"
@@ -73,6 +74,26 @@ TEST(SlotTable, UnevenDeltaIsStoredPerSlot) {
   const SlotTable t = make_slot_table(m.lattice);
   EXPECT_FALSE(t.uniform());
   expect_rows_match(m.lattice, t);
+}
+
+TEST(SlotTable, EveryCellWithAllItsSpringsHasTheFullKindBits) {
+  // The lane kernel's shorter path for vectors of full cells relies on them sharing one pattern
+  // of kinds (the slots keep the lattice's order), so check it on a lattice with many.
+  const Model m = make_model(testing::small_box(kL0, 5, 4, 4), testing::params(kL0, 0.6));
+  const SlotTable t = make_slot_table(m.lattice);
+  ASSERT_NE(t.full_kind_bits, 0u);
+  EXPECT_EQ(std::popcount(t.full_kind_bits & 0xffffffffu), 12) << "nearest springs";
+  EXPECT_EQ(std::popcount(t.full_kind_bits >> 32), 6) << "next-nearest springs";
+  std::size_t full = 0;
+  for (std::size_t c = 0; c < m.lattice.cells(); ++c) {
+    if (m.lattice.neighbour_count[c] != kMaxNeighbours) continue;
+    EXPECT_EQ(t.kind_bits[c], t.full_kind_bits) << "cell " << c;
+    ++full;
+  }
+  EXPECT_GT(full, 10u);
+  // A lattice too small for any cell to have all its springs has no full pattern.
+  const Model tiny = make_model(testing::small_box(kL0, 1, 1, 1), testing::params(kL0, 0.6));
+  EXPECT_EQ(make_slot_table(tiny.lattice).full_kind_bits, 0u);
 }
 
 TEST(SlotTable, RelaxRefusesATableOfAnotherLattice) {
