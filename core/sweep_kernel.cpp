@@ -409,11 +409,17 @@ CONDOR_SWEEP_INLINE LaneCells take_cells(const Input& in, const CellIndex* cells
   return lc;
 }
 
+// Trials and acceptances by kind, per lane, summed over the lanes once per kernel call.
+struct LaneCounts {
+  Masks trials[3], accepted[3];
+};
+
 // Visit up to kWidth cells of one colour at once, one per lane, each with its trials in the
 // fixed order orientation, position, both: the orientation trials first, while the spring cache
 // holds the cell's own position, so a position trial can overwrite it. The cells share no spring,
 // so each lane's result is that of a visit of its cell alone; lanes from `count` on are idle.
-CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int count, Counts& counts) {
+CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int count,
+                               LaneCounts& counts) {
   LaneNeighbourhood nb;
   LaneCache cache;
   LaneCells lc = take_cells(in, cells, count, in.seed,
@@ -428,8 +434,8 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
   const Doubles pen_x = pen(in, x, all);
   Doubles e = energy_from_cache(nb, cache, s, pen_x);
   const auto tally = [&](int kind, Masks tried, Masks ok) __attribute__((always_inline)) {
-    counts.trials[kind] += std::uint64_t(lanes::count(tried));
-    counts.accepted[kind] += std::uint64_t(lanes::count(ok));
+    counts.trials[kind] -= tried;  // a true lane is -1
+    counts.accepted[kind] -= ok;
   };
 
   // Orientation trials: a movable cell's own, and a fixed cell's instead of its both trials.
@@ -496,13 +502,22 @@ CONDOR_SWEEP_INLINE void prefetch_rows(const Input& in, const CellIndex* cells, 
 }
 
 void visit_cells(const Input& in, const CellIndex* cells, std::size_t count, Counts& counts) {
+  LaneCounts lane_counts{};
   for (std::size_t i = 0; i < count; i += kWidth) {
     const auto ahead = [&](std::size_t j) {
       return j < count ? (count - j < kWidth ? count - j : std::size_t(kWidth)) : 0;
     };
     prefetch_slots(in, cells + i + 2 * kWidth, ahead(i + 2 * kWidth));
     prefetch_rows(in, cells + i + kWidth, ahead(i + kWidth));
-    visit(in, cells + i, count - i < std::size_t(kWidth) ? int(count - i) : kWidth, counts);
+    visit(in, cells + i, count - i < std::size_t(kWidth) ? int(count - i) : kWidth, lane_counts);
+  }
+  for (int kind = 0; kind < 3; ++kind) {
+    const Masks tried = lanes::opaque(lane_counts.trials[kind]);
+    const Masks accepted = lanes::opaque(lane_counts.accepted[kind]);
+    for (int l = 0; l < kWidth; ++l) {
+      counts.trials[kind] += std::uint64_t(tried[l]);
+      counts.accepted[kind] += std::uint64_t(accepted[l]);
+    }
   }
 }
 
