@@ -198,7 +198,6 @@ kernel::Input slot_input(const SlotTable& T) {
     const int k = (T.full_kind_bits >> q) & 1u          ? kSlotNearest
                   : (T.full_kind_bits >> (32 + q)) & 1u ? kSlotNextNearest
                                                         : kSlotEmpty;
-    in.full_kind[q] = k;
     in.full_l0[q] = in.rest_length[k];
     in.full_root_k[q] = in.root_half_k[k];
     in.full_b[q] = in.root_half_k_l0_delta[k];

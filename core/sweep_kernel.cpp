@@ -612,27 +612,17 @@ CONDOR_SWEEP_INLINE void gradient_lanes(const Input& in, const CellIndex* cells,
   const double uniform_d[3] = {in.uniform_delta, in.uniform_delta, 0.0};
   const Words one = lanes::broadcast_word(1);
   const Doubles zero = lanes::broadcast(0.0);
-  bool full = true;  // every lane of the full pattern: the kinds are the same in every lane
-  for (int l = 0; l < kWidth; ++l) full &= bits[l] == in.full_kind_bits;
   Doubles gx = zero, gy = zero, gz = zero, hx = zero, hy = zero, hz = zero, e = zero;
   for (int n = 0; n < kSlots; ++n) {
     const double* row[kWidth];
     for (int l = 0; l < kWidth; ++l) row[l] = in.rows + kRowDoubles * std::size_t(neighbour[l][n]);
     Doubles column[6];
     transpose_rows(row, column);
-    Doubles k, l0, d;
-    if (full) {
-      const int kind = in.full_kind[n];
-      k = lanes::broadcast(full_k[kind]);
-      l0 = lanes::broadcast(in.rest_length[kind]);
-      d = lanes::broadcast(uniform_d[kind]);
-    } else {
-      const Masks nearest = ((bits >> n) & one) != 0;
-      const Masks next_nearest = ((bits >> (32 + n)) & one) != 0;
-      k = by_kind(nearest, next_nearest, full_k);
-      l0 = by_kind(nearest, next_nearest, in.rest_length);
-      d = by_kind(nearest, next_nearest, uniform_d);
-    }
+    const Masks nearest = ((bits >> n) & one) != 0;
+    const Masks next_nearest = ((bits >> (32 + n)) & one) != 0;
+    const Doubles k = by_kind(nearest, next_nearest, full_k);
+    const Doubles l0 = by_kind(nearest, next_nearest, in.rest_length);
+    Doubles d = by_kind(nearest, next_nearest, uniform_d);
     if (in.delta != nullptr) {
       for (int l = 0; l < kWidth; ++l) d[l] = in.delta[std::size_t(cells[l]) * kSlotStride + n];
     }

@@ -43,10 +43,9 @@ struct Input {
   /// Per slot kind: sqrt(half_k) and, when Delta is uniform, sqrt(half_k) half_l0_delta.
   double root_half_k[3], root_half_k_l0_delta[3];
   double uniform_delta;  ///< Delta when `delta` is null
-  /// SlotTable::full_kind_bits and, per slot of that pattern, its kind, l0, sqrt(half_k) and
+  /// SlotTable::full_kind_bits and, per slot of that pattern, l0, sqrt(half_k) and
   /// sqrt(half_k) half_l0_delta (the last only when Delta is uniform).
   std::uint64_t full_kind_bits;
-  int full_kind[kSlots];
   double full_l0[kSlots], full_root_k[kSlots], full_b[kSlots];
   const std::uint8_t* fixed;  ///< #cells: 1 = tethered
   // The working-area mask (core/working_area_mask.h) and its penalty.
