@@ -252,6 +252,30 @@ CONDOR_SWEEP_INLINE void fill_cache(const LaneNeighbourhood& __restrict nb, cons
   }
 }
 
+// Local energies at positions x and orientations q without a cache, for a position trial (no
+// trial reads a cache after one): fill_cache and energy_from_cache in one pass, with
+// c = (l . s) / |l| (rounds like l^ . s to ~1e-16).
+CONDOR_SWEEP_INLINE Doubles energy_at(const LaneNeighbourhood& __restrict nb, const LanePoints& x,
+                                      const LanePoints& q, Doubles start) {
+  Doubles even = lanes::broadcast(0.0), odd = even;
+  for (int n = 0; n < kSlots; ++n) {
+    const Doubles lx = load(nb.x[n]) - x.x, ly = load(nb.y[n]) - x.y, lz = load(nb.z[n]) - x.z;
+    const Doubles len = lane_sqrt(lx * lx + ly * ly + lz * lz);
+    const Doubles inv = 1.0 / (len + kTinyLength);  // as in fill_cache
+    const Doubles ci = (lx * q.x + ly * q.y + lz * q.z) * inv;
+    const Doubles cj = (lx * load(nb.sx[n]) + ly * load(nb.sy[n]) + lz * load(nb.sz[n])) * inv;
+    const Doubles b = load(nb.b[n]);
+    const Doubles r =
+        (load(nb.root_k[n]) * (len - load(nb.l0[n])) + b * (2.0 - cj * cj)) - b * (ci * ci);
+    if (n % 2 == 0) {
+      even += r * r;
+    } else {
+      odd += r * r;
+    }
+  }
+  return start + (even + odd);
+}
+
 // The proposals of core/sweep.h, a vector of lanes at a time, each lane from its own stream. They
 // are drawn by inverse CDF rather than by rejection, so no lane waits for another: a position
 // component is r tan(pi (u - 1/2)) (Cauchy) or r (u - 1/2) (step), truncated to |d| <= cap by
@@ -416,8 +440,9 @@ struct LaneCounts {
 
 // Visit up to kWidth cells of one colour at once, one per lane, each with its trials in the
 // fixed order orientation, position, both: the orientation trials first, while the spring cache
-// holds the cell's own position, so a position trial can overwrite it. The cells share no spring,
-// so each lane's result is that of a visit of its cell alone; lanes from `count` on are idle.
+// holds the cell's own position; no trial after a position trial reads it. The cells share no
+// spring, so each lane's result is that of a visit of its cell alone; lanes from `count` on are
+// idle.
 CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int count,
                                LaneCounts& counts) {
   LaneNeighbourhood nb;
@@ -450,7 +475,7 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
     e = lanes::select(ok, e_new, e);
   }
   // A position trial of the movable lanes, with `turn` also an orientation change (a "both"
-  // trial): one scale for both changes. The cache then holds the trial position.
+  // trial): one scale for both changes; its energy needs no cache (energy_at).
   const auto position_trial = [&](bool turn, int kind) __attribute__((always_inline)) {
     LaneScales k;
     const LanePoints x_new = trial_position(in, rng, movable, x, k);
@@ -460,9 +485,7 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
       lanes::split_uniforms(rng.next(movable), unused, u);
       s_new = trial_orientation(in, rng, movable, s, u, k);
     }
-    const Doubles pen_new = pen(in, x_new, movable);
-    fill_cache(nb, x_new, cache);
-    const Doubles e_new = energy_from_cache(nb, cache, s_new, pen_new);
+    const Doubles e_new = energy_at(nb, x_new, s_new, pen(in, x_new, movable));
     const Masks ok = accept(in, rng, movable, e_new, e);
     tally(kind, movable, ok);
     x = select(ok, x_new, x);
@@ -524,7 +547,7 @@ void visit_cells(const Input& in, const CellIndex* cells, std::size_t count, Cou
 CONDOR_SWEEP_INLINE void sample_lanes(const Input& in, const CellIndex* cells, int count,
                                       std::uint64_t seed, double* out) {
   LaneNeighbourhood nb;
-  LaneCache cur, trial;
+  LaneCache cur;
   LaneCells lc = take_cells(in, cells, count, seed, [](CellIndex c) { return std::uint64_t(c); });
   const CellIndex* lane_cells = lc.cells;
   const LanePoints &x = lc.x, &s = lc.s;
@@ -541,11 +564,10 @@ CONDOR_SWEEP_INLINE void sample_lanes(const Input& in, const CellIndex* cells, i
   // trial uses one). The samples only set the initial eta (find_initial_eta).
   LaneScales move_scales;
   const LanePoints x_new = trial_position(in, rng, movable, x, move_scales);
-  fill_cache(nb, x_new, trial);
   const Doubles pen_new = pen(in, x_new, movable);
   const Doubles d_ori = lanes::opaque(e_ori - e);
-  const Doubles d_pos = lanes::opaque(energy_from_cache(nb, trial, s, pen_new) - e);
-  const Doubles d_both = lanes::opaque(energy_from_cache(nb, trial, s_new, pen_new) - e);
+  const Doubles d_pos = lanes::opaque(energy_at(nb, x_new, s, pen_new) - e);
+  const Doubles d_both = lanes::opaque(energy_at(nb, x_new, s_new, pen_new) - e);
   for (int l = 0; l < count; ++l) {
     out[3 * l] = d_ori[l];
     out[3 * l + 1] = d_pos[l];
@@ -568,7 +590,7 @@ double energy_change(const Input& in, CellIndex cell, const double* x_new, const
   const int target = int(cell % kWidth);
   const auto n = std::int64_t(in.cells);
   LaneNeighbourhood nb;
-  LaneCache cur, trial;
+  LaneCache cur;
   LanePoints x0, s0;
   CellIndex cells[kWidth];
   for (int l = 0; l < kWidth; ++l) {
@@ -590,8 +612,7 @@ double energy_change(const Input& in, CellIndex cell, const double* x_new, const
   const bool same_position =
       x_new[0] == x0.x[target] && x_new[1] == x0.y[target] && x_new[2] == x0.z[target];
   if (same_position) return lanes::opaque(energy_from_cache(nb, cur, s1, pen0) - e0)[target];
-  fill_cache(nb, x1, trial);
-  return lanes::opaque(energy_from_cache(nb, trial, s1, pen(in, x1, all)) - e0)[target];
+  return lanes::opaque(energy_at(nb, x1, s1, pen(in, x1, all)) - e0)[target];
 }
 
 // dE/dx_i and the tangent part of dE/ds_i of kWidth cells, one per lane: relaxer.cpp's
