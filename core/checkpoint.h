@@ -19,7 +19,11 @@ namespace condor {
 // uses step proposals, so a resumed run would not end where the run that wrote it would have.
 // 5: `thorough` starts from coarser lattices from 20,000 cells on, so its run indices mean other
 // runs (the sweep kernel's results did not change).
-inline constexpr std::uint32_t kCheckpointVersion = 6;
+// 6: the runs relax by L-BFGS instead of FIRE.
+// 7: the sweep kernel runs its trials in another order with other random draws, and a cell at a
+// wall slides along it in the relaxation, so a resumed run would not end where the run that
+// wrote it would have.
+inline constexpr std::uint32_t kCheckpointVersion = 7;
 
 struct AnnealCheckpoint {
   std::uint64_t model_fingerprint = 0;  ///< model_fingerprint() of the model it belongs to

@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -201,6 +202,16 @@ double ks_distance(std::vector<double> sample, Cdf cdf) {
   return d;
 }
 
+// A sweep so hot that every trial is accepted, with one proposal range and the given trials per
+// visit: each change it makes is a draw of the proposal.
+SweepParams hot_sweep(std::array<int, 3> trials) {
+  SweepParams p;
+  p.eta = 1e300;
+  p.three_scales = false;
+  p.trials = trials;
+  return p;
+}
+
 TEST_F(SweepOnPillarBox, PositionProposalsFollowTheirTruncatedDistributions) {
   // Hot sweep (every trial accepted), one position trial per cell, one range: each movable
   // cell's displacement components are draws of the proposal. The kernel draws the capped
@@ -209,10 +220,7 @@ TEST_F(SweepOnPillarBox, PositionProposalsFollowTheirTruncatedDistributions) {
   // at 0.1%: 1.95 / sqrt(n).
   const AnnealPlan plan = make_anneal_plan(model);
   const State start = cast_state(model.lattice, 3);
-  SweepParams p;
-  p.eta = 1e300;
-  p.three_scales = false;
-  p.trials = {1, 0, 0};
+  SweepParams p = hot_sweep({1, 0, 0});
   const auto displacements = [&](const SweepParams& params) {
     State s = start;
     sweep(plan, s, params);
@@ -251,10 +259,7 @@ TEST_F(SweepOnPillarBox, OrientationProposalsAreIsotropic) {
   // critical value at 0.1%: 1.95 / sqrt(n).
   const AnnealPlan plan = make_anneal_plan(model);
   const State start = cast_state(model.lattice, 4);
-  SweepParams p;
-  p.eta = 1e300;
-  p.three_scales = false;
-  p.trials = {0, 1, 0};
+  SweepParams p = hot_sweep({0, 1, 0});
   p.proposal = Proposal::cauchy;
   p.orientation_range = 1e9;
   State s = start;
