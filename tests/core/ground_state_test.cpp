@@ -243,10 +243,11 @@ TEST_F(GroundState, RefusesBadPresetsAndCheckpoints) {
             }).find("corrupt"),
             std::string::npos);
   std::string version = bytes;
-  version[8] = 7;
+  const std::uint32_t future = kCheckpointVersion + 1;  // one this build cannot read
+  version[8] = static_cast<char>(future);
   EXPECT_NE(message_of([&] {
               find_ground_state(model, start, opt, null_progress(), nullptr, &version);
-            }).find("version 7"),
+            }).find("version " + std::to_string(future)),
             std::string::npos);
 
   GroundStateOptions other_seed = opt;
