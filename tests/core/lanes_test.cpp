@@ -115,8 +115,10 @@ TEST(Lanes, TanPiIsOddAndWithinTwoAndAHalfUlpOfTan) {
     const Doubles t = tan_pi(v), t_neg = tan_pi(-v);
     for (int l = 0; l < kWidth; ++l) {
       ASSERT_EQ(t_neg[l], -t[l]);
-      const long double ref = std::tan(3.141592653589793238462643383279502884L * (long double)v[l]);
-      if (ref != 0.0L) worst = std::max(worst, double(std::abs((t[l] - ref) / ref)));
+      const long double ref =
+          std::tan(3.141592653589793238462643383279502884L * static_cast<long double>(v[l]));
+      const long double got = static_cast<long double>(t[l]);
+      if (ref != 0.0L) worst = std::max(worst, static_cast<double>(std::abs((got - ref) / ref)));
     }
   }
   EXPECT_LT(worst, 2.5 * std::numeric_limits<double>::epsilon());
