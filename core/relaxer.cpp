@@ -176,18 +176,16 @@ RelaxResult relax(const Model& model, const SlotTable& slots, State& state,
           v += dt * f;
           const Vec3 x = state.positions.row(c).transpose();
           const Vec3 x_new = x + dt * v;
+          Vec3 x_taken = x_new;
           if (model.working_area.inside(x) && !model.working_area.inside(x_new)) {
             // The cell slides along the wall, which stops the velocity across it.
-            const Vec3 x_taken = step_along_walls(model.working_area, x, x_new);
+            x_taken = step_along_walls(model.working_area, x, x_new);
             for (int a = 0; a < 3; ++a) {
               if (x_taken[a] == x[a]) v[a] = 0.0;
             }
-            state.positions.row(c) = x_taken.transpose();
-            vx.row(c) = v.transpose();
-          } else {
-            state.positions.row(c) = x_new.transpose();
-            vx.row(c) = v.transpose();
           }
+          state.positions.row(c) = x_taken.transpose();
+          vx.row(c) = v.transpose();
         }
         if (options.orientations) {
           const Vec3 f = -gs.row(c).transpose() / l0;

@@ -188,7 +188,6 @@ kernel::Input slot_input(const SlotTable& T) {
   for (int k = 0; k < 3; ++k) {
     in.half_k[k] = T.half_k[k];
     in.rest_length[k] = T.rest_length[k];
-    in.half_l0_delta[k] = T.half_l0_delta[k];
     in.root_half_k[k] = std::sqrt(T.half_k[k]);
     in.root_half_k_l0_delta[k] = in.root_half_k[k] * T.half_l0_delta[k];
   }

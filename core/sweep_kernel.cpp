@@ -181,12 +181,6 @@ CONDOR_SWEEP_INLINE void gather(const Input& in, const CellIndex* cells, LaneNei
     store(nb.sy[n], column[4]);
     store(nb.sz[n], column[5]);
   }
-  if (in.delta != nullptr) {
-    for (int l = 0; l < kWidth; ++l) {
-      const double* delta = in.delta + std::size_t(cells[l]) * kSlotStride;
-      for (int n = 0; n < kSlots; ++n) nb.b[n][l] = delta[n];  // scaled below
-    }
-  }
   bool full = in.delta == nullptr;
   for (int l = 0; l < kWidth; ++l) full &= bits[l] == in.full_kind_bits;
   if (full) {  // the same kinds in every lane: the per-slot constants as they are
@@ -196,6 +190,12 @@ CONDOR_SWEEP_INLINE void gather(const Input& in, const CellIndex* cells, LaneNei
       store(nb.b[n], lanes::broadcast(in.full_b[n]));
     }
     return;
+  }
+  if (in.delta != nullptr) {
+    for (int l = 0; l < kWidth; ++l) {
+      const double* delta = in.delta + std::size_t(cells[l]) * kSlotStride;
+      for (int n = 0; n < kSlots; ++n) nb.b[n][l] = delta[n];  // scaled below
+    }
   }
   const Words one = lanes::broadcast_word(1);
   for (int n = 0; n < kSlots; ++n) {
@@ -508,7 +508,8 @@ CONDOR_SWEEP_INLINE void visit(const Input& in, const CellIndex* cells, int coun
   }
 }
 
-// Prefetches of the rows and slot-table entries the visit of cells[0..n) will read.
+// Prefetches of what the visit of cells[0..n) will read: their slot-table entries, and (once
+// those are in) their own and their neighbours' packed rows.
 CONDOR_SWEEP_INLINE void prefetch_slots(const Input& in, const CellIndex* cells, std::size_t n) {
   for (std::size_t l = 0; l < n; ++l) {
     const CellIndex* nb = in.neighbour + std::size_t(cells[l]) * kSlotStride;
@@ -526,13 +527,14 @@ CONDOR_SWEEP_INLINE void prefetch_rows(const Input& in, const CellIndex* cells, 
 
 void visit_cells(const Input& in, const CellIndex* cells, std::size_t count, Counts& counts) {
   LaneCounts lane_counts{};
+  // The cells of the vector that starts at cells[j]: kWidth, fewer at the end, none past it.
+  const auto lanes_at = [&](std::size_t j) {
+    return j < count ? (count - j < kWidth ? count - j : std::size_t(kWidth)) : 0;
+  };
   for (std::size_t i = 0; i < count; i += kWidth) {
-    const auto ahead = [&](std::size_t j) {
-      return j < count ? (count - j < kWidth ? count - j : std::size_t(kWidth)) : 0;
-    };
-    prefetch_slots(in, cells + i + 2 * kWidth, ahead(i + 2 * kWidth));
-    prefetch_rows(in, cells + i + kWidth, ahead(i + kWidth));
-    visit(in, cells + i, count - i < std::size_t(kWidth) ? int(count - i) : kWidth, lane_counts);
+    prefetch_slots(in, cells + i + 2 * kWidth, lanes_at(i + 2 * kWidth));
+    prefetch_rows(in, cells + i + kWidth, lanes_at(i + kWidth));
+    visit(in, cells + i, int(lanes_at(i)), lane_counts);
   }
   for (int kind = 0; kind < 3; ++kind) {
     const Masks tried = lanes::opaque(lane_counts.trials[kind]);

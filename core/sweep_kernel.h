@@ -36,15 +36,16 @@ struct ScaledRanges {
 /// Everything a kernel reads and writes, as flat arrays.
 struct Input {
   // The slot table (core/slot_table.h).
-  const CellIndex* neighbour;      ///< #cells * kSlotStride
-  const std::uint64_t* kind_bits;  ///< #cells
-  const double* delta;             ///< #cells * kSlotStride, or null when Delta is uniform
-  double half_k[3], rest_length[3], half_l0_delta[3];  ///< per slot kind
-  /// Per slot kind: sqrt(half_k) and, when Delta is uniform, sqrt(half_k) half_l0_delta.
+  const CellIndex* neighbour;        ///< #cells * kSlotStride
+  const std::uint64_t* kind_bits;    ///< #cells
+  const double* delta;               ///< #cells * kSlotStride, or null when Delta is uniform
+  double half_k[3], rest_length[3];  ///< per slot kind
+  /// Per slot kind: sqrt(half_k) and, when Delta is uniform, sqrt(half_k) l0 Delta / 2
+  /// (SlotTable::half_l0_delta).
   double root_half_k[3], root_half_k_l0_delta[3];
   double uniform_delta;  ///< Delta when `delta` is null
   /// SlotTable::full_kind_bits and, per slot of that pattern, l0, sqrt(half_k) and
-  /// sqrt(half_k) half_l0_delta (the last only when Delta is uniform).
+  /// sqrt(half_k) l0 Delta / 2 (the last only when Delta is uniform).
   std::uint64_t full_kind_bits;
   double full_l0[kSlots], full_root_k[kSlots], full_b[kSlots];
   const std::uint8_t* fixed;  ///< #cells: 1 = tethered
