@@ -1,13 +1,17 @@
 #include "core/ground_state.h"
 
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/anneal_presets.h"
 #include "core/checkpoint.h"
@@ -58,6 +62,22 @@ class LevelProgress final : public Progress {
   std::string label_;
 };
 
+// Passes the reports of runs that run at once to `outer` one at a time (LevelProgress keeps its
+// label in a member, and a caller's Progress need not be thread-safe).
+class SerialProgress final : public Progress {
+ public:
+  explicit SerialProgress(Progress& outer) : outer_(outer) {}
+  void report(const ProgressReport& r) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    outer_.report(r);
+  }
+  bool cancelled() const override { return outer_.cancelled(); }
+
+ private:
+  Progress& outer_;
+  std::mutex mutex_;
+};
+
 void verify_checkpoint(const AnnealCheckpoint& c, const Model& model, const AnnealPreset& preset,
                        std::size_t runs, const GroundStateOptions& options) {
   if (c.cells != model.lattice.cells()) {
@@ -100,7 +120,7 @@ struct Driver {
   Progress& progress;
   CheckpointSink* sink;
   int level;  // 0 = the model asked for; 1, 2, ... = coarse models of twice the spacing each
-  AnnealPlan plan;
+  const AnnealPlan& plan;
   SweepWorkspace sweep_workspace{};  // the packed rows, reused by every sweep of this level
   bool multilevel = uses_multilevel(preset, model);
   // A coarse level that is not coarsened again is the coarsest level.
@@ -116,6 +136,8 @@ struct Driver {
   double seconds_before = 0.0;
   std::uint64_t total_sweeps = 0;  // of the whole preset, for the progress fraction
   std::uint64_t sweeps_before_run = 0;
+  // When the runs of this level run at once: the sweeps all of them have made, for the fraction.
+  std::atomic<std::uint64_t>* level_sweeps = nullptr;
 
   double elapsed() const {
     return seconds_before + std::chrono::duration<double>(Clock::now() - t0).count();
@@ -169,6 +191,11 @@ struct Driver {
       ck.state = run_start();
     }
     if (first) ck.trial_moves += coarse_trial_moves;
+    begin_run(r, ck);
+  }
+
+  // The run's annealing parameters at its start, ck.state holding the start.
+  void begin_run(const AnnealRun& r, AnnealCheckpoint& ck) {
     ck.stage = 0;
     ck.sweep = 0;
     ck.position_range = r.initial_position_range * model.lattice.l0;
@@ -209,10 +236,12 @@ struct Driver {
         stop = stop || stats.acceptance() < r.stop_acceptance;
       }
       if (stop) ck.stage = 1;
+      const std::uint64_t swept =
+          level_sweeps != nullptr ? level_sweeps->fetch_add(1) + 1 : sweeps_before_run + ck.sweep;
       if (ck.sweep % report_every == 0 || stop) {
         ProgressReport rep;
         rep.stage = "anneal";
-        const double done = double(sweeps_before_run + ck.sweep) / double(total_sweeps);
+        const double done = double(swept) / double(total_sweeps);
         rep.fraction = std::min(1.0, done);
         rep.eta = p.eta;
         rep.acceptance = stats.acceptance();
@@ -302,10 +331,58 @@ GroundStateResult find_ground_state(const Model& model, const State& start,
 
 namespace {
 
+// The runs of a coarse level, at once: each starts from the same state, keeps its own RNG stream
+// (run_seed) and writes no checkpoint, so they are independent and their results are the bits
+// of the runs made one after another. Two relaxations of a coarse lattice, one per core, use
+// the cores better than one relaxation on two: its per-iteration passes are short (a coarse
+// level has an eighth of the cells) and each ends in a join. The lowest run is kept, the first
+// of equals, as in order.
+GroundStateResult search_runs_at_once(Driver& d) {
+  const State& begin = d.run_start();
+  const std::size_t runs = d.runs.size();
+  std::vector<AnnealCheckpoint> cks(runs);
+  SerialProgress serial(d.progress);
+  std::atomic<std::uint64_t> level_sweeps{0};
+  tbb::parallel_for(std::size_t{0}, runs, [&](std::size_t i) {
+    // Isolated: a thread waiting on this run's inner loops helps with them, never starts another
+    // run in the middle of this one.
+    tbb::this_task_arena::isolate([&] {
+      Driver run_driver{d.model, d.start, d.options, d.preset, serial, d.sink, d.level, d.plan};
+      run_driver.total_sweeps = d.total_sweeps;
+      run_driver.level_sweeps = &level_sweeps;
+      AnnealCheckpoint& ck = cks[i];
+      ck.run = std::uint32_t(i);
+      ck.state = begin;
+      const AnnealRun& r = d.runs[i];
+      run_driver.begin_run(r, ck);
+      run_driver.anneal(r, ck);
+      run_driver.finish_run(ck);
+    });
+  });
+  std::size_t best = 0;
+  std::uint64_t trial_moves = d.coarse_trial_moves;
+  for (std::size_t i = 0; i < runs; ++i) {
+    trial_moves += cks[i].trial_moves;
+    if (cks[i].best_energy < cks[best].best_energy) best = i;
+  }
+  GroundStateResult result;
+  result.seconds = d.elapsed();
+  result.energy = energy_parts(d.model, cks[best].best);
+  result.state = std::move(cks[best].best);
+  result.trial_moves = trial_moves;
+  result.preset = d.preset.name;
+  return result;
+}
+
 GroundStateResult search(const Model& model, const State& start, const GroundStateOptions& options,
                          const AnnealPreset& preset, Progress& progress, CheckpointSink* sink,
                          const std::string* resume_from, int level) {
-  Driver d{model, start, options, preset, progress, sink, level, make_anneal_plan(model)};
+  const AnnealPlan plan = make_anneal_plan(model);
+  Driver d{model, start, options, preset, progress, sink, level, plan};
+  for (const auto& r : d.runs) d.total_sweeps += std::uint64_t(r.schedule.sweeps);
+  if (level > 0 && d.runs.size() > 1 && sink == nullptr && resume_from == nullptr) {
+    return search_runs_at_once(d);
+  }
   AnnealCheckpoint ck;
   bool resumed = false;
   if (resume_from != nullptr) {
@@ -319,7 +396,6 @@ GroundStateResult search(const Model& model, const State& start, const GroundSta
     ck.seed = options.seed;
   }
   d.seconds_before = resumed ? ck.seconds : 0.0;
-  for (const auto& r : d.runs) d.total_sweeps += std::uint64_t(r.schedule.sweeps);
   for (; ck.run < d.runs.size(); ++ck.run) {
     const AnnealRun& r = d.runs[ck.run];
     d.sweeps_before_run = 0;

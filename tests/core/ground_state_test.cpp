@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -388,9 +391,13 @@ TEST_F(GroundState, MultilevelLabelsEachReportWithItsOwnLevel) {
   AnnealPreset preset = anneal_preset("fast");
   preset.multilevel_min_cells = 64;
   ASSERT_GE(m.lattice.cells() / 8, 64u);  // the first coarse level is coarsened again
-  find_ground_state(m, cast_state(m.lattice, 1), preset, GroundStateOptions{}, stages);
-  // The coarsest level anneals and relaxes once per coarsest-level run (lowest kept), then each
-  // finer level once; levels appear in order, coarsest first.
+  // One thread, so that the coarsest level's runs (which run at once on more) report in order.
+  GroundStateOptions one;
+  one.threads = 1;
+  find_ground_state(m, cast_state(m.lattice, 1), preset, one, stages);
+  // The coarsest level anneals and relaxes once per coarsest-level run (lowest kept, and relaxed
+  // on: the last "relax" of the level), then each finer level once; levels appear in order,
+  // coarsest first.
   const std::vector<std::string> levels = {", coarse level 2 (4 l0)", ", coarse level 1 (2 l0)",
                                            ""};
   std::vector<std::string> want;
@@ -404,6 +411,38 @@ TEST_F(GroundState, MultilevelLabelsEachReportWithItsOwnLevel) {
   }
   ASSERT_EQ(preset.coarsest_runs.size(), 3u);
   EXPECT_EQ(stages.seen, want);
+}
+
+// Reports of the coarsest level's runs, which run at once, reach the caller one at a time and
+// before any report of a finer level.
+struct OverlapRecorder : Progress {
+  std::atomic<int> inside{0};
+  std::atomic<int> overlaps{0};
+  std::vector<std::string> stages;
+  void report(const ProgressReport& r) override {
+    if (inside.fetch_add(1) != 0) ++overlaps;
+    stages.emplace_back(r.stage);
+    // Stay inside a while, so that a report made at the same time would be seen.
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    inside.fetch_sub(1);
+  }
+};
+
+TEST_F(GroundState, CoarsestRunsAtOnceReportOneAtATime) {
+  OverlapRecorder rec;
+  GroundStateOptions two;
+  two.threads = 2;
+  const AnnealPreset preset = multilevel_fast();
+  ASSERT_GT(preset.coarsest_runs.size(), 1u);
+  find_ground_state(model, cast_state(model.lattice, 3), preset, two, rec);
+  EXPECT_EQ(rec.overlaps.load(), 0);
+  const auto first_fine = std::find_if(
+      rec.stages.begin(), rec.stages.end(),
+      [](const std::string& s) { return s.find("coarse level") == std::string::npos; });
+  ASSERT_NE(first_fine, rec.stages.end());
+  EXPECT_TRUE(std::none_of(first_fine, rec.stages.end(), [](const std::string& s) {
+    return s.find("coarse level") != std::string::npos;
+  }));
 }
 
 TEST(Presets, AreKnownValidAndImpossibleSchedulesAreRefused) {
