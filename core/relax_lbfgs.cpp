@@ -7,16 +7,16 @@
 #include <cstddef>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/cell_block_preconditioner.h"
 #include "core/energy.h"
 #include "core/energy_settle_rule.h"
 #include "core/error.h"
 #include "core/sweep.h"
 #include "core/sweep_kernel.h"
-
-// Four-double vectors pass between this file's functions only (chunk_dot): no ABI to keep. (GCC
-// reports -Wpsabi at the end of the file, so it stays off to the end.)
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace condor {
 namespace {
@@ -216,32 +216,46 @@ double LbfgsMinimizer::max_cell_norm(const V& v) {
 // runs on vectors and does not wait on one add per element. The order is fixed by lo and hi
 // alone, so the result does not depend on the thread count or the instruction set. Floats are
 // widened to double exactly, so every product and sum is a double operation as in the scalar
-// loop; GCC's vector extensions only group four of them (two SSE2 instructions on the baseline).
+// loop. The vectors are two doubles wide, an SSE2 register of the baseline build that every
+// instruction set runs: wider GCC vectors, which SSE2 holds in two registers, were kept on the
+// stack between iterations (a store and a load per add).
 constexpr std::size_t kLanes = 8;
 static_assert(kChunk % kLanes == 0);
 
-using Float4 = float __attribute__((vector_size(16)));
-using Double4 = double __attribute__((vector_size(32)));
+using Float2 = float __attribute__((vector_size(8)));
+using Double2 = double __attribute__((vector_size(16)));
 
-Double4 load4(const float* p) {
-  Float4 f;
+// Two floats widened to two doubles, and back (rounded to nearest): one SSE2 load and
+// conversion each (GCC lowers the generic conversion of a two-float vector to two scalar ones).
+Double2 load2(const float* p) {
+#if defined(__SSE2__)
+  return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+#else
+  Float2 f;
   __builtin_memcpy(&f, p, sizeof f);
-  return __builtin_convertvector(f, Double4);
+  return __builtin_convertvector(f, Double2);
+#endif
 }
 
-void store4(float* p, Double4 v) {
-  const Float4 f = __builtin_convertvector(v, Float4);
+void store2(float* p, Double2 v) {
+#if defined(__SSE2__)
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(p), _mm_castps_si128(_mm_cvtpd_ps(v)));
+#else
+  const Float2 f = __builtin_convertvector(v, Float2);
   __builtin_memcpy(p, &f, sizeof f);
+#endif
 }
 
 double chunk_dot(const float* a, const float* b, std::size_t lo, std::size_t hi) {
-  Double4 s0 = {0.0, 0.0, 0.0, 0.0}, s1 = s0;
+  Double2 s0 = {0.0, 0.0}, s1 = s0, s2 = s0, s3 = s0;
   std::size_t i = lo;
   for (; i + kLanes <= hi; i += kLanes) {
-    s0 += load4(a + i) * load4(b + i);
-    s1 += load4(a + i + 4) * load4(b + i + 4);
+    s0 += load2(a + i) * load2(b + i);
+    s1 += load2(a + i + 2) * load2(b + i + 2);
+    s2 += load2(a + i + 4) * load2(b + i + 4);
+    s3 += load2(a + i + 6) * load2(b + i + 6);
   }
-  double s[kLanes] = {s0[0], s0[1], s0[2], s0[3], s1[0], s1[1], s1[2], s1[3]};
+  double s[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
   for (std::size_t l = 0; i < hi; ++i, ++l) s[l] += double(a[i]) * double(b[i]);
   return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
 }
@@ -250,10 +264,10 @@ double chunk_dot(const float* a, const float* b, std::size_t lo, std::size_t hi)
 void chunk_update(float* q, double a, double b, const float* v, std::size_t lo, std::size_t hi) {
   std::size_t i = lo;
   if (v != nullptr) {
-    for (; i + 4 <= hi; i += 4) store4(q + i, a * load4(q + i) + b * load4(v + i));
+    for (; i + 2 <= hi; i += 2) store2(q + i, a * load2(q + i) + b * load2(v + i));
     for (; i < hi; ++i) q[i] = float(a * double(q[i]) + b * double(v[i]));
   } else {
-    for (; i + 4 <= hi; i += 4) store4(q + i, a * load4(q + i));
+    for (; i + 2 <= hi; i += 2) store2(q + i, a * load2(q + i));
     for (; i < hi; ++i) q[i] = float(a * double(q[i]));
   }
 }
