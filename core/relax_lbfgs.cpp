@@ -357,35 +357,44 @@ void LbfgsMinimizer::direction() {
 // `step`. Returns the number of trial cells outside the working area.
 std::size_t LbfgsMinimizer::take_step(double t, Pair& step) {
   outside_of_chunk_.assign(chunks_of(n_, kCellChunk), 0);
+  const double* positions = state_.positions.data();  // n x 3, row-major
+  const double* orientations = state_.orientations.data();
+  const WorkingAreaMask& mask = model_.working_area;
   for_chunks(n_, kCellChunk, [&](std::size_t ch, std::size_t lo, std::size_t hi) {
     std::size_t outside = 0;
     for (std::size_t c = lo; c < hi; ++c) {
-      const auto r = Index(c);
-      const Vec3 x = state_.positions.row(r).transpose();
-      const Vec3 dx(static_cast<double>(d_[3 * c]), static_cast<double>(d_[3 * c + 1]),
-                    static_cast<double>(d_[3 * c + 2]));
-      const Vec3 x_new = x + t * dx;
+      // Component by component, in the order of Eigen's x + t dx and normalized() (the sum
+      // (v0^2 + v1^2) + v2^2, then v / sqrt), on plain doubles, which stay in registers.
+      const double* x = positions + 3 * c;
+      const double* s = orientations + 3 * c;
+      const float* dx = d_.data() + 3 * c;
+      const float* du = d_.data() + half_ + 3 * c;
+      const Vec3 x_new(x[0] + t * double(dx[0]), x[1] + t * double(dx[1]),
+                       x[2] + t * double(dx[2]));
       const bool was_inside = inside_[c] != 0;
-      const bool now_inside = model_.working_area.inside(x_new);
-      const Vec3 x_taken =
-          was_inside && !now_inside ? step_along_walls(model_.working_area, x, x_new) : x_new;
+      const bool now_inside = mask.inside(x_new);
+      double taken[3] = {x_new[0], x_new[1], x_new[2]};
+      if (was_inside && !now_inside) {
+        const Vec3 slid = step_along_walls(mask, Vec3(x[0], x[1], x[2]), x_new);
+        for (int a = 0; a < 3; ++a) taken[a] = slid[a];
+      }
       // A slide along the walls ends inside (step_along_walls), so the trial cell is inside
       // when it was or when it lands there.
       trial_inside_[c] = was_inside || now_inside ? 1 : 0;
       outside += was_inside || now_inside ? 0 : 1;
-      const Vec3 s = state_.orientations.row(r).transpose();
-      const Vec3 du(static_cast<double>(d_[half_ + 3 * c]),
-                    static_cast<double>(d_[half_ + 3 * c + 1]),
-                    static_cast<double>(d_[half_ + 3 * c + 2]));
-      const Vec3 s_new = (l0_ * s + t * du).normalized();
+      double v[3];
+      for (int a = 0; a < 3; ++a) v[a] = l0_ * s[a] + t * double(du[a]);
+      const double norm2 = (v[0] * v[0] + v[1] * v[1]) + v[2] * v[2];
+      if (norm2 > 0.0) {
+        const double norm = std::sqrt(norm2);
+        for (double& va : v) va = va / norm;
+      }
       double* row = rows_ + kRowDoubles * c;
       for (std::size_t a = 0; a < 3; ++a) {
-        row[a] = x_taken[Index(a)];
-        row[3 + a] = s_new[Index(a)];
-      }
-      for (std::size_t a = 0; a < 3; ++a) {
-        step[3 * c + a] = float(x_taken[Index(a)] - x[Index(a)]);
-        step[half_ + 3 * c + a] = float(l0_ * (s_new[Index(a)] - s[Index(a)]));
+        row[a] = taken[a];
+        row[3 + a] = v[a];
+        step[3 * c + a] = float(taken[a] - x[a]);
+        step[half_ + 3 * c + a] = float(l0_ * (v[a] - s[a]));
       }
     }
     outside_of_chunk_[ch] = outside;
