@@ -272,6 +272,35 @@ void chunk_update(float* q, double a, double b, const float* v, std::size_t lo, 
   }
 }
 
+// q = float(a q + b v) over [lo, hi) (b v left out without v), then chunk_dot(w, q, lo, hi) of
+// the new q, in one pass: the same lanes, the same sums, the same bits as the two calls.
+template <bool kWithV>
+double chunk_update_dot(float* q, double a, double b, const float* v, const float* w,
+                        std::size_t lo, std::size_t hi) {
+  const auto updated = [&](std::size_t i) {
+    Double2 n = a * load2(q + i);
+    if constexpr (kWithV) n += b * load2(v + i);
+    store2(q + i, n);
+    return load2(q + i);  // the float just stored, widened again
+  };
+  Double2 s0 = {0.0, 0.0}, s1 = s0, s2 = s0, s3 = s0;
+  std::size_t i = lo;
+  for (; i + kLanes <= hi; i += kLanes) {
+    s0 += load2(w + i) * updated(i);
+    s1 += load2(w + i + 2) * updated(i + 2);
+    s2 += load2(w + i + 4) * updated(i + 4);
+    s3 += load2(w + i + 6) * updated(i + 6);
+  }
+  double s[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
+  for (std::size_t l = 0; i < hi; ++i, ++l) {
+    double n = a * double(q[i]);
+    if constexpr (kWithV) n += b * double(v[i]);
+    q[i] = float(n);
+    s[l] += double(w[i]) * double(q[i]);
+  }
+  return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+}
+
 template <class A, class B>
 double LbfgsMinimizer::dot(const A& a, const B& b) {
   return chunked_sum(size_, kChunk, partial_, [&](std::size_t lo, std::size_t hi) {
@@ -282,8 +311,12 @@ double LbfgsMinimizer::dot(const A& a, const B& b) {
 // q = a q + b v, then w . q (0 if w is null): one pass per step of the two-loop recursion.
 double LbfgsMinimizer::update_dot(Pair& q, double a, double b, const Pair* v, const Pair* w) {
   return chunked_sum(size_, kChunk, partial_, [&](std::size_t lo, std::size_t hi) {
-    chunk_update(q.data(), a, b, v != nullptr ? v->data() : nullptr, lo, hi);
-    return w != nullptr ? chunk_dot(w->data(), q.data(), lo, hi) : 0.0;
+    if (w == nullptr) {
+      chunk_update(q.data(), a, b, v != nullptr ? v->data() : nullptr, lo, hi);
+      return 0.0;
+    }
+    return v != nullptr ? chunk_update_dot<true>(q.data(), a, b, v->data(), w->data(), lo, hi)
+                        : chunk_update_dot<false>(q.data(), a, b, nullptr, w->data(), lo, hi);
   });
 }
 
