@@ -69,12 +69,23 @@ CONDOR_LANES_INLINE void store(double* p, Doubles v) {
 // A lane of m is all ones (true) or all zeros, so select is bitwise: (a & m) | (b & ~m). GCC
 // lowers `m ? a : b` of 8-wide vectors lane by lane with a branch per lane where the mask is
 // computed (measured: docs/annealing.md); bitwise operations always stay in
-// vector registers (one vpternlogq on AVX-512).
+// vector registers (one vpternlogq on AVX-512). AVX2 has a blend by the mask's sign bits, one
+// instruction for the three: the same result, since a lane's bits are all equal.
 CONDOR_LANES_INLINE Words select(Masks m, Words a, Words b) {
+#if defined(__AVX2__) && !defined(__AVX512F__)
+  using Bytes = char __attribute__((vector_size(32)));
+  return Words(__builtin_ia32_pblendvb256(Bytes(b), Bytes(a), Bytes(m)));
+#else
   const Words w = Words(m);
   return (a & w) | (b & ~w);
+#endif
 }
 CONDOR_LANES_INLINE Doubles select(Masks m, Doubles a, Doubles b) {
+#if defined(__AVX2__) && !defined(__AVX512F__)
+  Doubles dm;
+  std::memcpy(&dm, &m, sizeof dm);
+  return __builtin_ia32_blendvpd256(b, a, dm);
+#endif
   Words wa, wb;
   std::memcpy(&wa, &a, sizeof wa);
   std::memcpy(&wb, &b, sizeof wb);
@@ -114,6 +125,48 @@ CONDOR_LANES_INLINE Words as_words(Doubles d) {
   return w;
 }
 
+// Conversions between 64-bit integer and double lanes. AVX-512 (DQ) has instructions for them;
+// AVX2 and SSE2 have none, and GCC converts such vectors one lane at a time through scalar
+// registers (an extract, a scalar conversion and an insert per lane). The integers the kernel
+// converts are small, so below them the conversions are done exactly in the lanes with the
+// 2^52 bias: for 0 <= n < 2^52 the double 2^52 + n holds n in its low mantissa bits. Every
+// result is exact, hence the same bits as the conversion instruction.
+inline constexpr std::uint64_t kBias52 = 0x4330000000000000ULL;  // the bits of 2^52
+
+/// double(n) for n < 2^52 in every lane, exactly.
+CONDOR_LANES_INLINE Doubles from_small_words(Words n) {
+#if defined(__AVX512DQ__)
+  using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
+  return __builtin_convertvector(Signed(n), Doubles);
+#else
+  return as_doubles(n | kBias52) - 0x1.0p52;
+#endif
+}
+
+/// double(n) for n < 2^53 in every lane, exactly: its high and low 32 bits apart.
+CONDOR_LANES_INLINE Doubles from_53_bit_words(Words n) {
+#if defined(__AVX512DQ__)
+  using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
+  return __builtin_convertvector(Signed(n), Doubles);
+#else
+  // 2^32 hi is exact, and so is 2^32 hi + lo = n (< 2^53).
+  return from_small_words(n >> 32) * 0x1.0p32 + from_small_words(n & 0xffffffffULL);
+#endif
+}
+
+/// The integer part of f (truncation, as a C++ cast) for 0 <= f < 2^51 in every lane.
+CONDOR_LANES_INLINE Words truncate_small(Doubles f) {
+#if defined(__AVX512DQ__)
+  using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
+  return Words(__builtin_convertvector(f, Signed));
+#else
+  // f + 2^52 rounds f to the nearest integer r, held in the low bits; r - 1 where r > f.
+  const Doubles biased = f + 0x1.0p52;
+  const Masks above = (biased - 0x1.0p52) > f;
+  return (as_words(biased) - kBias52) + Words(above);  // a true lane is -1
+#endif
+}
+
 /// SplitMix64's increment and output function, as in core/rng.h (Rng::kGamma, mix64; a test
 /// checks that they agree).
 inline constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
@@ -140,9 +193,7 @@ struct Rngs {
   CONDOR_LANES_INLINE Doubles uniform(Masks m) { return to_unit53(next(m)); }
 
   [[gnu::always_inline]] static inline Doubles to_unit53(Words w) {
-    using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
-    // < 2^53, so the signed conversion is exact (and has an instruction on every ISA level).
-    return __builtin_convertvector(Signed(w >> 11), Doubles) * 0x1.0p-53;
+    return from_53_bit_words(w >> 11) * 0x1.0p-53;
   }
 };
 
@@ -179,9 +230,8 @@ CONDOR_LANES_INLINE Doubles exp_nonpositive(Doubles x) {
 /// The two 32-bit halves of each word as uniforms (k + 1/2) 2^-32 in (0, 1): a grid symmetric
 /// about 1/2, so u - 1/2 is odd-symmetric and never +-1/2.
 CONDOR_LANES_INLINE void split_uniforms(Words w, Doubles& high, Doubles& low) {
-  using Signed = std::int64_t __attribute__((vector_size(8 * kWidth)));
-  high = (__builtin_convertvector(Signed(w >> 32), Doubles) + 0.5) * 0x1.0p-32;
-  low = (__builtin_convertvector(Signed(w & 0xffffffffULL), Doubles) + 0.5) * 0x1.0p-32;
+  high = (from_small_words(w >> 32) + 0.5) * 0x1.0p-32;
+  low = (from_small_words(w & 0xffffffffULL) + 0.5) * 0x1.0p-32;
 }
 
 /// tan(pi v) for v in (-1/2, 1/2): the standard Cauchy variate of inverse CDF at u = v + 1/2

@@ -232,6 +232,7 @@ kernel::Input kernel_input(const AnnealPlan& plan, const SweepParams& p, double*
   for (int a = 0; a < 3; ++a) {
     in.mask_origin[a] = mask.origin()[a];
     in.mask_dims[a] = std::uint64_t(mask.dims(a));
+    in.mask_extent[a] = double(in.mask_dims[a]);
   }
   in.mask_inv_voxel = mask.inv_voxel();
   in.penalty = m.penalty;

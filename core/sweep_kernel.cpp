@@ -478,11 +478,12 @@ CONDOR_SWEEP_INLINE Doubles pen(const Input& in, const LanePoints& x, Masks m) {
   const double inv = in.mask_inv_voxel;
   const Doubles fx = (x.x - o[0]) * inv, fy = (x.y - o[1]) * inv, fz = (x.z - o[2]) * inv;
   // As in inside(): NaN compares false and lands off the grid.
-  const Masks on = m & (fx >= 0.0) & (fy >= 0.0) & (fz >= 0.0) & (fx < double(in.mask_dims[0])) &
-                   (fy < double(in.mask_dims[1])) & (fz < double(in.mask_dims[2]));
-  const Signed i = __builtin_convertvector(lanes::select(on, fx, zero), Signed);
-  const Signed j = __builtin_convertvector(lanes::select(on, fy, zero), Signed);
-  const Signed k = __builtin_convertvector(lanes::select(on, fz, zero), Signed);
+  const Masks on = m & (fx >= 0.0) & (fy >= 0.0) & (fz >= 0.0) & (fx < in.mask_extent[0]) &
+                   (fy < in.mask_extent[1]) & (fz < in.mask_extent[2]);
+  // On the grid, 0 <= f < dims (far below 2^51), so truncate_small is the cast of inside().
+  const Signed i = Signed(lanes::truncate_small(lanes::select(on, fx, zero)));
+  const Signed j = Signed(lanes::truncate_small(lanes::select(on, fy, zero)));
+  const Signed k = Signed(lanes::truncate_small(lanes::select(on, fz, zero)));
   const Signed bit =
       lanes::opaque((k * std::int64_t(in.mask_dims[1]) + j) * std::int64_t(in.mask_dims[0]) + i);
   Masks inside{};

@@ -66,6 +66,7 @@ struct Input {
   double mask_origin[3];
   double mask_inv_voxel;
   std::uint64_t mask_dims[3];
+  double mask_extent[3];  ///< double(mask_dims[a])
   double penalty;
   // The sweep's parameters (core/sweep.h, SweepParams).
   double inv_eta;  ///< 1 / eta
