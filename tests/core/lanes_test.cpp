@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -182,6 +183,38 @@ TEST(Lanes, SelectAnyAndCount) {
     } else {
       EXPECT_TRUE(std::signbit(odd[l]) && odd[l] == 0.0);
     }
+  }
+}
+
+// The lanes' integer <-> double conversions are exact, so they equal the scalar casts bit for bit
+// (the kernel's results must not depend on whether an instruction set has conversion
+// instructions).
+TEST(Lanes, IntegerConversionsAreTheScalarCasts) {
+  std::vector<std::uint64_t> words = {
+      0, 1, 2, 0xffffffffULL, 0x100000000ULL, (1ULL << 52) - 1, (1ULL << 52), (1ULL << 53) - 1};
+  Rng rng(3, 0);
+  for (int k = 0; k < 4000; ++k) words.push_back(rng.next_u64() >> (11 + k % 40));
+  for (std::size_t k = 0; k < words.size(); k += kWidth) {
+    Words w;
+    for (int l = 0; l < kWidth; ++l) w[l] = words[std::min(words.size() - 1, k + std::size_t(l))];
+    const Doubles wide = from_53_bit_words(w);
+    const Doubles narrow = from_small_words(w & ((1ULL << 52) - 1));
+    for (int l = 0; l < kWidth; ++l) {
+      ASSERT_EQ(wide[l], double(w[l])) << w[l];
+      ASSERT_EQ(narrow[l], double(w[l] & ((1ULL << 52) - 1))) << w[l];
+    }
+  }
+  std::vector<double> reals = {0.0, -0.0, 0.25, 0.5, 1.0, 1.5, 2.5, 3.5, 0x1.0p50 + 0.5};
+  for (const double whole : {1.0, 2.0, 7.0, 1000.0, 0x1.0p40}) {
+    reals.push_back(std::nextafter(whole, 0.0));
+    reals.push_back(std::nextafter(whole, 2.0 * whole));
+  }
+  for (int k = 0; k < 4000; ++k) reals.push_back(rng.uniform() * std::ldexp(1.0, k % 51));
+  for (std::size_t k = 0; k < reals.size(); k += kWidth) {
+    Doubles f;
+    for (int l = 0; l < kWidth; ++l) f[l] = reals[std::min(reals.size() - 1, k + std::size_t(l))];
+    const Words t = truncate_small(f);
+    for (int l = 0; l < kWidth; ++l) ASSERT_EQ(t[l], std::uint64_t(f[l])) << f[l];
   }
 }
 
