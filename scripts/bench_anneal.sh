@@ -3,8 +3,11 @@
 # cost growth with cells, and whole `fast` / `thorough` searches on the pillar mold, with wall
 # time and peak memory. Prints medians; docs/annealing.md records the numbers and the machine.
 #
-#   scripts/bench_anneal.sh [BUILD_DIR] [what...]   what: kernel scaling relax fast60k thorough60k
-#                                                         fast1M quality15k run60k (default: all)
+#   scripts/bench_anneal.sh [BUILD_DIR] [what...]   what: kernel speedup scaling relax fast60k
+#                                                         thorough60k fast1M quality15k run60k
+#                                                         (default: all)
+# speedup: the kernel against the plain scalar sweep (BM_SweepSpeedup), on every instruction set
+# this CPU runs.
 # relax: the relaxer's gradient and 100 FIRE steps at 60k and 1M cells (bench_energy).
 # CONDOR_BENCH_STAGES=1 (or =all) makes the whole-search benchmarks print their stages with times.
 # run60k is the README's main command (condor run on the STL pillar design, outputs included),
@@ -15,7 +18,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build/anneal}"
 shift || true
 what=("$@")
-[[ ${#what[@]} -eq 0 ]] && what=(kernel scaling relax fast60k thorough60k fast1M quality15k run60k)
+[[ ${#what[@]} -eq 0 ]] && what=(kernel speedup scaling relax fast60k thorough60k fast1M quality15k run60k)
 bench="$build/tests/benchmarks/bench_sweep"
 bench_energy="$build/tests/benchmarks/bench_energy"
 if [[ ! -x "$bench" || ! -x "$bench_energy" ]]; then
@@ -46,6 +49,15 @@ machine
 for w in "${what[@]}"; do
   case "$w" in
     kernel)   run_one 'BM_Sweep/pillar60k' --benchmark_repetitions=5 --benchmark_report_aggregates_only=true ;;
+    speedup)
+      isas=(baseline)
+      grep -qw avx2 /proc/cpuinfo && isas=(avx2 "${isas[@]}")
+      grep -qw avx512f /proc/cpuinfo && isas=(avx512 "${isas[@]}")
+      for isa in "${isas[@]}"; do
+        echo "-- CONDOR_SWEEP_ISA=$isa"
+        CONDOR_SWEEP_ISA="$isa" run_one 'BM_SweepSpeedup' --benchmark_repetitions=3 \
+          --benchmark_report_aggregates_only=true --benchmark_counters_tabular=true
+      done ;;
     scaling)  run_one 'BM_Sweep/cells(10k|100k|1M)' --benchmark_repetitions=3 --benchmark_report_aggregates_only=true ;;
     relax)    run_one --energy 'BM_FastGradient|BM_RelaxSteps' --benchmark_repetitions=3 --benchmark_report_aggregates_only=true ;;
     fast60k)  for seed in 1 2 3; do run_one "BM_GroundState/fast_pillar60k" ; done ;;
