@@ -85,7 +85,7 @@ CONDOR_LANES_INLINE Doubles select(Masks m, Doubles a, Doubles b) {
   Doubles dm;
   std::memcpy(&dm, &m, sizeof dm);
   return __builtin_ia32_blendvpd256(b, a, dm);
-#endif
+#else
   Words wa, wb;
   std::memcpy(&wa, &a, sizeof wa);
   std::memcpy(&wb, &b, sizeof wb);
@@ -93,6 +93,7 @@ CONDOR_LANES_INLINE Doubles select(Masks m, Doubles a, Doubles b) {
   Doubles d;
   std::memcpy(&d, &r, sizeof d);
   return d;
+#endif
 }
 /// v unchanged, but opaque to the optimiser. Read lanes of a vector through it: GCC otherwise
 /// rebuilds the lane it reads from the scalar operations that made the vector, which turns the
