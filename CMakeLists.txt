@@ -59,6 +59,9 @@ if(condor_core_type STREQUAL "SHARED_LIBRARY")
     INSTALL_RPATH "$ORIGIN")
   install(TARGETS ${CONDOR_LIBRARY_TARGETS}
           LIBRARY DESTINATION ${CONDOR_INSTALL_PRIVATE_LIBDIR} COMPONENT runtime)
+  # The STEP/IGES reader that libcondor_geometry.so opens from its own folder (geometry/).
+  install(TARGETS condor_cad_reader
+          LIBRARY DESTINATION ${CONDOR_INSTALL_PRIVATE_LIBDIR} COMPONENT runtime)
   set_target_properties(condor PROPERTIES
     INSTALL_RPATH "$ORIGIN/../${CONDOR_INSTALL_PRIVATE_LIBDIR}")
   if(CONDOR_PYTHON)

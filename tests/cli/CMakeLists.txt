@@ -55,6 +55,12 @@ add_test(NAME cli_mold_body
                  $<TARGET_FILE:condor> ${PROJECT_SOURCE_DIR}/tests/geometry/data/post_mold.step
                  ${samples}/well-96/cavity.stl 400 ${CMAKE_CURRENT_BINARY_DIR}/work/mold-body)
 set_tests_properties(cli_mold_body PROPERTIES TIMEOUT 600 LABELS integration)
+# OpenCASCADE is opened by what reads STEP or IGES only (geometry/cad_reader.h).
+add_test(NAME cli_lazy_cad_reader
+         COMMAND ${CONDOR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_lazy_cad_reader.py
+                 $<TARGET_FILE:condor> ${PROJECT_SOURCE_DIR}/tests/geometry/data/post_mold.step
+                 ${samples}/well-96/cavity.stl)
+set_tests_properties(cli_lazy_cad_reader PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS integration)
 # condor rank over every cavity of one mold body (geometry.cavity_index = "all"): a plate of
 # three wells written by the test.
 add_test(NAME cli_rank_cavities
