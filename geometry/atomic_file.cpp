@@ -8,6 +8,7 @@
 #include <string>
 #include <system_error>
 #include <unistd.h>
+#include <utility>
 
 #include "core/error.h"
 
@@ -66,6 +67,45 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view b
   write_file_atomically(file, [&](std::ostream& out) {
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   });
+}
+
+StagedFile::StagedFile(const std::filesystem::path& file,
+                       const std::function<void(std::ostream&)>& write)
+    : file_(file), tmp_(temporary_path_for(file)) {
+  try {
+    std::ofstream out(tmp_, std::ios::binary | std::ios::trunc);
+    if (!out) throw InvalidInput(file.string() + ": cannot write (" + std::strerror(errno) + ")");
+    write(out);
+    out.flush();
+    if (!out) throw InvalidInput(file.string() + ": write failed (disk full?)");
+  } catch (...) {
+    remove_quietly(tmp_);
+    throw;
+  }
+}
+
+StagedFile::StagedFile(StagedFile&& other) noexcept
+    : file_(std::move(other.file_)), tmp_(std::exchange(other.tmp_, {})) {}
+
+StagedFile& StagedFile::operator=(StagedFile&& other) noexcept {
+  if (this != &other) {
+    if (!tmp_.empty()) remove_quietly(tmp_);
+    file_ = std::move(other.file_);
+    tmp_ = std::exchange(other.tmp_, {});
+  }
+  return *this;
+}
+
+StagedFile::~StagedFile() {
+  if (!tmp_.empty()) remove_quietly(tmp_);
+}
+
+void StagedFile::commit() {
+  CONDOR_CHECK(!tmp_.empty());
+  std::error_code ec;
+  std::filesystem::rename(tmp_, file_, ec);
+  if (ec) throw InvalidInput(file_.string() + ": cannot write the file (" + ec.message() + ")");
+  tmp_.clear();
 }
 
 std::string read_file(const std::filesystem::path& file, std::uintmax_t max_bytes,

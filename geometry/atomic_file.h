@@ -30,6 +30,26 @@ void write_file_atomically(const std::filesystem::path& file,
 void write_file_atomically_via(const std::filesystem::path& file,
                                const std::function<void(const std::filesystem::path&)>& write);
 
+/// A file written now under a temporary name next to `file` (as write_file_atomically writes it)
+/// and renamed to `file` by commit(): so that a file can be made beside other work and still
+/// replace the earlier one only once the whole run has succeeded. If `write` throws, nothing is
+/// left and the exception propagates; if commit() is never called, the temporary file is removed.
+class StagedFile {
+ public:
+  StagedFile() = default;
+  StagedFile(const std::filesystem::path& file, const std::function<void(std::ostream&)>& write);
+  StagedFile(StagedFile&& other) noexcept;
+  StagedFile& operator=(StagedFile&& other) noexcept;
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  ~StagedFile();
+  /// Rename the temporary file to its final name. Throws InvalidInput naming the file if it cannot.
+  void commit();
+
+ private:
+  std::filesystem::path file_, tmp_;
+};
+
 /// Read a whole file. Throws InvalidInput naming the file if it is missing, a folder, unreadable
 /// or larger than `max_bytes` (`what` names the kind of file in that message: "a design file").
 std::string read_file(const std::filesystem::path& file,

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <sstream>
+#include <string_view>
 #include <vector>
 #include <zlib.h>
 
@@ -102,9 +103,23 @@ std::string encoded(const std::uint8_t* data, std::size_t bytes, bool compress) 
   return out;
 }
 
+// Where the writer's text goes: a stream, appended to piece by piece, so that a large lattice's
+// file is never held whole in memory.
+struct VtuOut {
+  std::ostream& os;
+  VtuOut& operator+=(std::string_view text) {
+    os.write(text.data(), std::streamsize(text.size()));
+    return *this;
+  }
+  VtuOut& operator+=(char c) {
+    os.put(c);
+    return *this;
+  }
+};
+
 // One DataArray of `values`.
 template <class T>
-void data_array(std::string& out, const char* name, int components, const std::vector<T>& values,
+void data_array(VtuOut& out, const char* name, int components, const std::vector<T>& values,
                 bool compress, bool with_tuples = false) {
   out += "        <DataArray type=\"";
   out += vtk_type_of<T>();
@@ -381,10 +396,9 @@ VtuField VtuField::of_count(std::string name, std::uint64_t value) {
   return f;
 }
 
-std::string cells_vtu_text(const Model& model, const State& state,
-                           const Eigen::VectorXd& cell_tension,
-                           const Eigen::VectorXd& spring_tension,
-                           const std::vector<VtuField>& fields, const CellsVtuFormat& format) {
+void write_cells_vtu_to(std::ostream& stream, const Model& model, const State& state,
+                        const Eigen::VectorXd& cell_tension, const Eigen::VectorXd& spring_tension,
+                        const std::vector<VtuField>& fields, const CellsVtuFormat& format) {
   const Lattice& L = model.lattice;
   const std::size_t nc = L.cells(), ns = L.springs();
   CONDOR_CHECK(std::size_t(state.positions.rows()) == nc);
@@ -395,7 +409,7 @@ std::string cells_vtu_text(const Model& model, const State& state,
   const bool z = format.compress;
   const double unit = format.um_per_unit;
 
-  std::string out;
+  VtuOut out{stream};
   out += "<?xml version=\"1.0\"?>\n";
   out += "<!-- condor cells.vtu: points = cells (" + format.length_unit +
          "), lines = springs; see docs/outputs.md -->\n";
@@ -475,14 +489,23 @@ std::string cells_vtu_text(const Model& model, const State& state,
              std::vector<double>(spring_tension.data(), spring_tension.data() + ns), z);
   out += "      </CellData>\n";
   out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  return out;
+}
+
+std::string cells_vtu_text(const Model& model, const State& state,
+                           const Eigen::VectorXd& cell_tension,
+                           const Eigen::VectorXd& spring_tension,
+                           const std::vector<VtuField>& fields, const CellsVtuFormat& format) {
+  std::ostringstream out;
+  write_cells_vtu_to(out, model, state, cell_tension, spring_tension, fields, format);
+  return std::move(out).str();
 }
 
 void write_cells_vtu(const std::filesystem::path& file, const Model& model, const State& state,
                      const Eigen::VectorXd& cell_tension, const Eigen::VectorXd& spring_tension,
                      const CellsVtuFormat& format) {
-  write_file_atomically(file,
-                        cells_vtu_text(model, state, cell_tension, spring_tension, {}, format));
+  write_file_atomically(file, [&](std::ostream& out) {
+    write_cells_vtu_to(out, model, state, cell_tension, spring_tension, {}, format);
+  });
 }
 
 CellsVtuState parse_cells_vtu(std::string_view text, const std::string& label) {

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,12 @@ struct CellsVtuFormat {
   double um_per_unit = 1.0;        ///< µm per length unit (> 0): lengths are written divided by it
   bool compress = true;            ///< zlib blocks; false: raw base64 (the older layout)
 };
+
+/// Writes the VTU text of a state to `out` as it is made (what cells_vtu_text returns, byte for
+/// byte), without holding the whole file: for the large lattices, whose file is hundreds of MB.
+void write_cells_vtu_to(std::ostream& out, const Model& model, const State& state,
+                        const Eigen::VectorXd& cell_tension, const Eigen::VectorXd& spring_tension,
+                        const std::vector<VtuField>& fields, const CellsVtuFormat& format);
 
 /// The VTU text of a state. spring_tension is #springs, cell_tension #cells, both kappa_NN µm;
 /// state and model lengths are µm. `fields` go into the grid's FieldData after the unit fields.

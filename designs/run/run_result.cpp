@@ -208,6 +208,19 @@ std::string cells_vtu_of(const RunResult& r, bool in_um) {
 
 namespace {
 
+// cells.vtu, written as it is made under a temporary name (StagedFile): for a million cells the
+// file is hundreds of MB, which a string would hold through the figures and the tissue mesh.
+StagedFile staged_cells_vtu(const RunResult& r, const std::filesystem::path& file, bool in_um) {
+  return StagedFile(file, [&](std::ostream& out) {
+    write_cells_vtu_to(out, r.model, r.state, r.cell_tension, r.spring_tension, vtu_fields(r),
+                       cells_vtu_format(r.design, in_um));
+  });
+}
+
+}  // namespace
+
+namespace {
+
 RunFigureInput figure_input(const RunResult& r) {
   return {.design = r.design,
           .model = r.model,
@@ -284,31 +297,37 @@ RunSummary write_run_outputs(RunResult& r, const RunRequest& request, Clock::tim
                              Progress& progress) {
   const std::filesystem::path out = output_folder(r.design, request);
   r.summary.out_dir = out;
-  const std::string vtu = cells_vtu_of(r, request.vtu_um);
+  // cells.vtu is made beside the figures and the tissue mesh (all three only read the state; the
+  // mesh writes summary.tissue_mesh, which neither of the others reads), and renamed to its name
+  // with the other files once all are made.
+  StagedFile vtu;
+  const auto stage_vtu = [&] { vtu = staged_cells_vtu(r, out / "cells.vtu", request.vtu_um); };
   std::vector<FigureFile> figures;
   TriangleMesh tissue;
   if (request.write_images && request.write_mesh) {
-    // The tissue mesh is made beside the figures (each only reads the state; the mesh writes
-    // summary.tissue_mesh, which the figures do not read). The "tissue mesh" stage is then the
-    // wait for the mesh once the figures are done; its done line gives its own time.
+    // The "tissue mesh" stage is the wait for the mesh once the figures are done; its done line
+    // gives its own time.
     progress.report({.stage = "figures"});
     std::string done;
     tbb::parallel_invoke([&] { tissue = make_tissue_mesh(r, done); },
                          [&] {
                            figures = figure_files_of(r);
                            progress.report({.stage = "tissue mesh"});
-                         });
+                         },
+                         stage_vtu);
     report_tissue_mesh_done(r, progress, done);
   } else if (request.write_images) {
     progress.report({.stage = "figures"});
-    figures = figure_files_of(r);
+    tbb::parallel_invoke([&] { figures = figure_files_of(r); }, stage_vtu);
   } else if (request.write_mesh) {
-    tissue = tissue_mesh_of(r, progress);
+    tbb::parallel_invoke([&] { tissue = tissue_mesh_of(r, progress); }, stage_vtu);
+  } else {
+    stage_vtu();
   }
 
   // summary.json last, so that its presence says the run completed.
   progress.report({.stage = "write files"});
-  write_file_atomically(out / "cells.vtu", vtu);
+  vtu.commit();
   if (request.write_mesh) {
     write_mesh(tissue, out / ("tissue." + request.mesh_format), request.mesh_format,
                r.design.um_per_unit);
