@@ -10,6 +10,7 @@
 #include "core/analytic_region.h"
 #include "core/error.h"
 #include "core/tension.h"
+#include "geometry/atomic_file.h"
 
 namespace condor {
 namespace {
@@ -56,6 +57,18 @@ TEST(CellsVtu, RoundTripsPositionsAndOrientationsBitExactly) {
   const State resumed = resume_state_from_vtu(f.model, back, "cells.vtu");
   EXPECT_EQ(resumed.positions, f.state.positions);
   EXPECT_TRUE(resumed.orientations.isApprox(f.state.orientations, 1e-15));
+}
+
+TEST(CellsVtu, TheFileIsTheTextStreamed) {
+  const Fixture f;
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "condor-cells-vtu-streamed.vtu";
+  write_cells_vtu(file, f.model, f.state, cell_tension(f.model.lattice, f.state),
+                  spring_tension(f.model.lattice, f.state), {});
+  const std::string written = read_file(file);
+  std::filesystem::remove(file);
+  EXPECT_EQ(written, f.text());
+  EXPECT_EQ(parse_cells_vtu(written, "cells.vtu").positions, f.state.positions);
 }
 
 TEST(CellsVtu, PolarisationsAreWrittenAndResumedWithTheOption) {
