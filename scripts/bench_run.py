@@ -24,6 +24,9 @@ cores).
 Stage times come from the `--progress` lines (each stamped when it arrives on stderr: a stage
 lasts from its first line to the first line of the next stage), and also from summary.json's
 `timings` object when the binary writes one. A stage that repeats (several anneal runs) is summed.
+A binary with libcondor_core.so beside it (a copy of an old build: its executable and its
+libcondor_*.so files in one folder) runs with LD_LIBRARY_PATH set to that folder, so that it
+uses its own libraries, not those of the build folder its RUNPATH names.
 CPU time is user + sys of the child (wait4), peak RSS its maxrss. The peak RSS per stage is the
 rise of the process's high-water mark (VmHWM in /proc/<pid>/status, read as each stage's first
 line arrives) while that stage ran: the stage that set the run's peak shows it as its "peak"
@@ -103,6 +106,11 @@ def run_once(binary, args, isa, threads=None):
     env.pop("CONDOR_SWEEP_ISA", None)
     if isa != "native":
         env["CONDOR_SWEEP_ISA"] = isa
+    # A copied binary (an old build kept for comparison) finds its own libcondor_*.so beside it.
+    if (Path(binary).parent / "libcondor_core.so").exists():
+        env["LD_LIBRARY_PATH"] = str(Path(binary).parent)
+    else:
+        env.pop("LD_LIBRARY_PATH", None)
     cmd = [str(binary), "run", *args, "--out", out, "--progress"]
     if threads is not None:
         cmd += ["--threads", str(threads)]
