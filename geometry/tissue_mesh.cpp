@@ -95,7 +95,7 @@ TissueField tissue_field(const Points& reference, const Points& positions, doubl
                          const TissueSurfaceOptions& o, TissueSurfaceReport::Seconds& seconds) {
   Clock::time_point clock = Clock::now();
   const Eigen::Index n = reference.rows();
-  const std::vector<Eigen::Matrix3d> gradients =
+  std::vector<Eigen::Matrix3d> gradients =
       deformation_gradients(reference, reference, positions, l0);
   const double h = o.support * l0;
   // Per cell: the metric A = S / h (|A y| < 1 inside the support) and the support's half-extents.
@@ -113,6 +113,8 @@ TissueField tissue_field(const Points& reference, const Points& positions, doubl
   });
   for (Eigen::Index i = 0; i < n; ++i)
     log_scale += std::log(std::abs(gradients[std::size_t(i)].determinant()) + 1e-12);
+  // Not needed past here: freed before the leaves are made (72 bytes a cell).
+  std::vector<Eigen::Matrix3d>().swap(gradients);
   // Voxels sized by the mean linear contraction, so the mesh's resolution is tied to l0 in the
   // cast whatever the contraction (within 5x).
   const double scale = std::clamp(std::exp(log_scale / (3.0 * double(n))), 0.2, 1.0);
@@ -134,13 +136,26 @@ TissueField tissue_field(const Points& reference, const Points& positions, doubl
   auto index_of = [&](double x, int a) {
     return std::int32_t(std::floor((x - out.offset[a]) / voxel));
   };
-  std::vector<std::pair<Key, std::int32_t>> touches;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    Key l{}, u{};
+  auto leaf_box = [&](Eigen::Index i, Key& l, Key& u) {
     for (int a = 0; a < 3; ++a) {
       l[std::size_t(a)] = index_of(positions(i, a) - extent[std::size_t(i)][a], a) >> 3;
       u[std::size_t(a)] = index_of(positions(i, a) + extent[std::size_t(i)][a], a) >> 3;
     }
+  };
+  // Counted first, so that the list is allocated once at its size (a growing vector would hold
+  // up to twice that at its last reallocation: a large share of a large run's peak memory).
+  std::size_t touch_count = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Key l{}, u{};
+    leaf_box(i, l, u);
+    touch_count +=
+        std::size_t(u[0] - l[0] + 1) * std::size_t(u[1] - l[1] + 1) * std::size_t(u[2] - l[2] + 1);
+  }
+  std::vector<std::pair<Key, std::int32_t>> touches;
+  touches.reserve(touch_count);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Key l{}, u{};
+    leaf_box(i, l, u);
     for (std::int32_t z = l[2]; z <= u[2]; ++z)
       for (std::int32_t y = l[1]; y <= u[1]; ++y)
         for (std::int32_t x = l[0]; x <= u[0]; ++x)

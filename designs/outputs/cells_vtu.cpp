@@ -41,6 +41,32 @@ void base64_append(std::string& out, const std::uint8_t* data, std::size_t n) {
   }
 }
 
+// Where the writer's text goes: a stream, appended to piece by piece, so that a large lattice's
+// file is never held whole in memory.
+struct VtuOut {
+  std::ostream& os;
+  VtuOut& operator+=(std::string_view text) {
+    os.write(text.data(), std::streamsize(text.size()));
+    return *this;
+  }
+  VtuOut& operator+=(char c) {
+    os.put(c);
+    return *this;
+  }
+};
+
+// The base64 of n bytes to `out`, in pieces of a multiple of 3 bytes, so that the text is that of
+// the whole and no more than a piece's text is held.
+void base64_to(VtuOut& out, const std::uint8_t* data, std::size_t n) {
+  constexpr std::size_t kPiece = 3 * 16384;
+  std::string text;
+  for (std::size_t at = 0; at < n; at += kPiece) {
+    text.clear();
+    base64_append(text, data + at, std::min(kPiece, n - at));
+    out += text;
+  }
+}
+
 // VTK's zlib block size (vtkDataCompressor default): each block compresses on its own.
 constexpr std::size_t kBlockBytes = 32768;
 
@@ -71,14 +97,13 @@ void append_u64(std::vector<std::uint8_t>& buf, std::uint64_t v) {
 // The base64 of one array's bytes. Raw: a UInt64 byte count, then the values, as one stream.
 // Compressed (VTK's layout): the header [#blocks, block size, size of a partial last block (0:
 // full), compressed size of each block] as one base64 stream, the zlib blocks as another.
-std::string encoded(const std::uint8_t* data, std::size_t bytes, bool compress) {
-  std::string out;
+void encode_to(VtuOut& out, const std::uint8_t* data, std::size_t bytes, bool compress) {
   std::vector<std::uint8_t> head;
   if (!compress) {
     append_u64(head, bytes);
     head.insert(head.end(), data, data + bytes);
-    base64_append(out, head.data(), head.size());
-    return out;
+    base64_to(out, head.data(), head.size());
+    return;
   }
   const std::size_t blocks = (bytes + kBlockBytes - 1) / kBlockBytes;
   std::vector<std::uint8_t> body;
@@ -98,24 +123,9 @@ std::string encoded(const std::uint8_t* data, std::size_t bytes, bool compress) 
   append_u64(head, kBlockBytes);
   append_u64(head, bytes % kBlockBytes);
   for (std::uint64_t z : sizes) append_u64(head, z);
-  base64_append(out, head.data(), head.size());
-  base64_append(out, body.data(), body.size());
-  return out;
+  base64_to(out, head.data(), head.size());
+  base64_to(out, body.data(), body.size());
 }
-
-// Where the writer's text goes: a stream, appended to piece by piece, so that a large lattice's
-// file is never held whole in memory.
-struct VtuOut {
-  std::ostream& os;
-  VtuOut& operator+=(std::string_view text) {
-    os.write(text.data(), std::streamsize(text.size()));
-    return *this;
-  }
-  VtuOut& operator+=(char c) {
-    os.put(c);
-    return *this;
-  }
-};
 
 // One DataArray of `values`.
 template <class T>
@@ -133,8 +143,8 @@ void data_array(VtuOut& out, const char* name, int components, const std::vector
   if (with_tuples) out += " NumberOfTuples=\"" + std::to_string(values.size()) + '"';
   out +=
       " NumberOfComponents=\"" + std::to_string(components) + "\" format=\"binary\">\n          ";
-  out += encoded(reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(T),
-                 compress);
+  encode_to(out, reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(T),
+            compress);
   out += "\n        </DataArray>\n";
 }
 
