@@ -453,23 +453,29 @@ void write_cells_vtu_to(std::ostream& stream, const Model& model, const State& s
   data_array(out, nullptr, 3, flat(state.positions, unit), z);
   out += "      </Points>\n";
 
+  // Each array is made, written and freed before the next: for a million cells one such array
+  // is ~100 MB, and the writer runs beside the figures and the tissue mesh.
   out += "      <Cells>\n";
-  std::vector<std::int64_t> conn(2 * ns), offsets(ns);
-  for (std::size_t s = 0; s < ns; ++s) {
-    conn[2 * s] = L.spring_i[s];
-    conn[2 * s + 1] = L.spring_j[s];
-    offsets[s] = std::int64_t(2 * (s + 1));
+  {
+    std::vector<std::int64_t> conn(2 * ns);
+    for (std::size_t s = 0; s < ns; ++s) {
+      conn[2 * s] = L.spring_i[s];
+      conn[2 * s + 1] = L.spring_j[s];
+    }
+    data_array(out, "connectivity", 1, conn, z);
   }
-  data_array(out, "connectivity", 1, conn, z);
-  data_array(out, "offsets", 1, offsets, z);
+  {
+    std::vector<std::int64_t> offsets(ns);
+    for (std::size_t s = 0; s < ns; ++s) offsets[s] = std::int64_t(2 * (s + 1));
+    data_array(out, "offsets", 1, offsets, z);
+  }
   data_array(out, "types", 1, std::vector<std::uint8_t>(ns, kVtkLine), z);
   out += "      </Cells>\n";
 
   out += "      <PointData Scalars=\"tension\" Vectors=\"displacement\">\n";
   data_array(out, "orientation", 3, flat(state.orientations), z);
   data_array(out, "reference_position", 3, flat(L.reference_positions, unit), z);
-  const Points displacement = state.positions - L.reference_positions;
-  data_array(out, "displacement", 3, flat(displacement, unit), z);
+  data_array(out, "displacement", 3, flat(state.positions - L.reference_positions, unit), z);
   data_array(out, "tension", 1, std::vector<double>(cell_tension.data(), cell_tension.data() + nc),
              z);
   data_array(out, "fixed", 1, L.fixed, z);
@@ -478,22 +484,27 @@ void write_cells_vtu_to(std::ostream& stream, const Model& model, const State& s
     data_array(out, "polarisation", 1,
                std::vector<double>(state.polarisations.data(), state.polarisations.data() + nc), z);
   }
-  std::vector<std::uint8_t> outside(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    outside[c] =
-        model.working_area.inside(state.positions.row(Eigen::Index(c)).transpose()) ? 0 : 1;
+  {
+    std::vector<std::uint8_t> outside(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      outside[c] =
+          model.working_area.inside(state.positions.row(Eigen::Index(c)).transpose()) ? 0 : 1;
+    }
+    data_array(out, "outside", 1, outside, z);
   }
-  data_array(out, "outside", 1, outside, z);
   out += "      </PointData>\n";
 
   out += "      <CellData Scalars=\"spring_tension\">\n";
-  std::vector<double> k(ns), l0(ns);
-  for (std::size_t s = 0; s < ns; ++s) {
-    k[s] = L.stiffness(L.kind[s]) / L.kappa_nn;
-    l0[s] = L.rest_length(L.kind[s]) / unit;
+  {
+    std::vector<double> k(ns);
+    for (std::size_t s = 0; s < ns; ++s) k[s] = L.stiffness(L.kind[s]) / L.kappa_nn;
+    data_array(out, "stiffness", 1, k, z);
   }
-  data_array(out, "stiffness", 1, k, z);
-  data_array(out, "rest_length", 1, l0, z);
+  {
+    std::vector<double> l0(ns);
+    for (std::size_t s = 0; s < ns; ++s) l0[s] = L.rest_length(L.kind[s]) / unit;
+    data_array(out, "rest_length", 1, l0, z);
+  }
   data_array(out, "delta", 1, L.delta, z);
   data_array(out, "spring_tension", 1,
              std::vector<double>(spring_tension.data(), spring_tension.data() + ns), z);
