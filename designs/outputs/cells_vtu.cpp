@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -97,25 +98,32 @@ void append_u64(std::vector<std::uint8_t>& buf, std::uint64_t v) {
 // The base64 of one array's bytes. Raw: a UInt64 byte count, then the values, as one stream.
 // Compressed (VTK's layout): the header [#blocks, block size, size of a partial last block (0:
 // full), compressed size of each block] as one base64 stream, the zlib blocks as another.
-void encode_to(VtuOut& out, const std::uint8_t* data, std::size_t bytes, bool compress) {
+// `fill(first, dst, n)` writes bytes [first, first + n) of the array to dst; it is called for
+// each zlib block in order, so that the whole array is never made when it is compressed.
+using FillBytes = std::function<void(std::size_t first, std::uint8_t* dst, std::size_t n)>;
+
+void encode_to(VtuOut& out, std::size_t bytes, const FillBytes& fill, bool compress) {
   std::vector<std::uint8_t> head;
   if (!compress) {
     append_u64(head, bytes);
-    head.insert(head.end(), data, data + bytes);
+    head.resize(head.size() + bytes);
+    if (bytes > 0) fill(0, head.data() + sizeof(std::uint64_t), bytes);
     base64_to(out, head.data(), head.size());
     return;
   }
   const std::size_t blocks = (bytes + kBlockBytes - 1) / kBlockBytes;
   std::vector<std::uint8_t> body;
   std::vector<std::uint64_t> sizes;
+  std::vector<std::uint8_t> block(kBlockBytes);
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t n = std::min(kBlockBytes, bytes - b * kBlockBytes);
+    fill(b * kBlockBytes, block.data(), n);
     uLongf size = compressBound(uLong(n));
     const std::size_t at = body.size();
     body.resize(at + size);
     // Level 1: doubles of a relaxed lattice compress little better at higher levels, and the
     // file of a large run should not cost seconds.
-    CONDOR_CHECK(compress2(body.data() + at, &size, data + b * kBlockBytes, uLong(n), 1) == Z_OK);
+    CONDOR_CHECK(compress2(body.data() + at, &size, block.data(), uLong(n), 1) == Z_OK);
     body.resize(at + size);
     sizes.push_back(size);
   }
@@ -127,10 +135,10 @@ void encode_to(VtuOut& out, const std::uint8_t* data, std::size_t bytes, bool co
   base64_to(out, body.data(), body.size());
 }
 
-// One DataArray of `values`.
+// The opening of a DataArray element, up to its data.
 template <class T>
-void data_array(VtuOut& out, const char* name, int components, const std::vector<T>& values,
-                bool compress, bool with_tuples = false) {
+void data_array_head(VtuOut& out, const char* name, int components, std::size_t count,
+                     bool with_tuples) {
   out += "        <DataArray type=\"";
   out += vtk_type_of<T>();
   out += '"';
@@ -140,20 +148,43 @@ void data_array(VtuOut& out, const char* name, int components, const std::vector
     out += '"';
   }
   // FieldData arrays belong to no point or cell: VTK needs their length given.
-  if (with_tuples) out += " NumberOfTuples=\"" + std::to_string(values.size()) + '"';
+  if (with_tuples) out += " NumberOfTuples=\"" + std::to_string(count) + '"';
   out +=
       " NumberOfComponents=\"" + std::to_string(components) + "\" format=\"binary\">\n          ";
-  encode_to(out, reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(T),
-            compress);
+}
+
+// One DataArray of `count` values, value i being value_at(i), made a zlib block at a time.
+template <class T, class ValueAt>
+void data_array_of(VtuOut& out, const char* name, int components, std::size_t count,
+                   ValueAt&& value_at, bool compress) {
+  static_assert(kBlockBytes % sizeof(T) == 0);
+  data_array_head<T>(out, name, components, count, false);
+  encode_to(
+      out, count * sizeof(T),
+      [&](std::size_t first, std::uint8_t* dst, std::size_t n) {
+        const std::size_t i0 = first / sizeof(T), m = n / sizeof(T);
+        for (std::size_t i = 0; i < m; ++i) {
+          const T v = value_at(i0 + i);
+          std::memcpy(dst + i * sizeof(T), &v, sizeof(T));
+        }
+      },
+      compress);
   out += "\n        </DataArray>\n";
 }
 
-// Row-major #rows x 3 values, divided by `scale`.
-std::vector<double> flat(const Points& p, double scale = 1.0) {
-  std::vector<double> v(p.data(), p.data() + p.size());
-  if (scale != 1.0)
-    for (double& x : v) x /= scale;
-  return v;
+// One DataArray of `values`.
+template <class T>
+void data_array(VtuOut& out, const char* name, int components, const std::vector<T>& values,
+                bool compress, bool with_tuples = false) {
+  data_array_head<T>(out, name, components, values.size(), with_tuples);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(values.data());
+  encode_to(
+      out, values.size() * sizeof(T),
+      [&](std::size_t first, std::uint8_t* dst, std::size_t n) {
+        std::memcpy(dst, bytes + first, n);
+      },
+      compress);
+  out += "\n        </DataArray>\n";
 }
 
 int b64_value(char c) {
@@ -450,64 +481,64 @@ void write_cells_vtu_to(std::ostream& stream, const Model& model, const State& s
   out += "    <Piece NumberOfPoints=\"" + std::to_string(nc) + "\" NumberOfCells=\"" +
          std::to_string(ns) + "\">\n";
   out += "      <Points>\n";
-  data_array(out, nullptr, 3, flat(state.positions, unit), z);
+  // Lengths divided by the unit (a division by 1 leaves a value as it is).
+  const double* pos = state.positions.data();
+  const double* ref = L.reference_positions.data();
+  data_array_of<double>(
+      out, nullptr, 3, 3 * nc, [&](std::size_t i) { return pos[i] / unit; }, z);
   out += "      </Points>\n";
 
-  // Each array is made, written and freed before the next: for a million cells one such array
-  // is ~100 MB, and the writer runs beside the figures and the tissue mesh.
+  // The arrays that are not the model's own are made a zlib block at a time: for a million cells
+  // one such array is ~100 MB, and the writer runs beside the figures and the tissue mesh.
   out += "      <Cells>\n";
-  {
-    std::vector<std::int64_t> conn(2 * ns);
-    for (std::size_t s = 0; s < ns; ++s) {
-      conn[2 * s] = L.spring_i[s];
-      conn[2 * s + 1] = L.spring_j[s];
-    }
-    data_array(out, "connectivity", 1, conn, z);
-  }
-  {
-    std::vector<std::int64_t> offsets(ns);
-    for (std::size_t s = 0; s < ns; ++s) offsets[s] = std::int64_t(2 * (s + 1));
-    data_array(out, "offsets", 1, offsets, z);
-  }
-  data_array(out, "types", 1, std::vector<std::uint8_t>(ns, kVtkLine), z);
+  data_array_of<std::int64_t>(
+      out, "connectivity", 1, 2 * ns,
+      [&](std::size_t i) {
+        return std::int64_t(i % 2 == 0 ? L.spring_i[i / 2] : L.spring_j[i / 2]);
+      },
+      z);
+  data_array_of<std::int64_t>(
+      out, "offsets", 1, ns, [](std::size_t s) { return std::int64_t(2 * (s + 1)); }, z);
+  data_array_of<std::uint8_t>(
+      out, "types", 1, ns, [](std::size_t) { return kVtkLine; }, z);
   out += "      </Cells>\n";
 
   out += "      <PointData Scalars=\"tension\" Vectors=\"displacement\">\n";
-  data_array(out, "orientation", 3, flat(state.orientations), z);
-  data_array(out, "reference_position", 3, flat(L.reference_positions, unit), z);
-  data_array(out, "displacement", 3, flat(state.positions - L.reference_positions, unit), z);
-  data_array(out, "tension", 1, std::vector<double>(cell_tension.data(), cell_tension.data() + nc),
-             z);
+  const double* orient = state.orientations.data();
+  data_array_of<double>(
+      out, "orientation", 3, 3 * nc, [&](std::size_t i) { return orient[i]; }, z);
+  data_array_of<double>(
+      out, "reference_position", 3, 3 * nc, [&](std::size_t i) { return ref[i] / unit; }, z);
+  data_array_of<double>(
+      out, "displacement", 3, 3 * nc, [&](std::size_t i) { return (pos[i] - ref[i]) / unit; }, z);
+  data_array_of<double>(
+      out, "tension", 1, nc, [&](std::size_t c) { return cell_tension[Eigen::Index(c)]; }, z);
   data_array(out, "fixed", 1, L.fixed, z);
   if (state.polarisations.size() > 0) {  // the polarisation option: p per cell
     CONDOR_CHECK(std::size_t(state.polarisations.size()) == nc);
-    data_array(out, "polarisation", 1,
-               std::vector<double>(state.polarisations.data(), state.polarisations.data() + nc), z);
+    data_array_of<double>(
+        out, "polarisation", 1, nc,
+        [&](std::size_t c) { return state.polarisations[Eigen::Index(c)]; }, z);
   }
-  {
-    std::vector<std::uint8_t> outside(nc);
-    for (std::size_t c = 0; c < nc; ++c) {
-      outside[c] =
-          model.working_area.inside(state.positions.row(Eigen::Index(c)).transpose()) ? 0 : 1;
-    }
-    data_array(out, "outside", 1, outside, z);
-  }
+  data_array_of<std::uint8_t>(
+      out, "outside", 1, nc,
+      [&](std::size_t c) {
+        return std::uint8_t(
+            model.working_area.inside(state.positions.row(Eigen::Index(c)).transpose()) ? 0 : 1);
+      },
+      z);
   out += "      </PointData>\n";
 
   out += "      <CellData Scalars=\"spring_tension\">\n";
-  {
-    std::vector<double> k(ns);
-    for (std::size_t s = 0; s < ns; ++s) k[s] = L.stiffness(L.kind[s]) / L.kappa_nn;
-    data_array(out, "stiffness", 1, k, z);
-  }
-  {
-    std::vector<double> l0(ns);
-    for (std::size_t s = 0; s < ns; ++s) l0[s] = L.rest_length(L.kind[s]) / unit;
-    data_array(out, "rest_length", 1, l0, z);
-  }
+  data_array_of<double>(
+      out, "stiffness", 1, ns, [&](std::size_t s) { return L.stiffness(L.kind[s]) / L.kappa_nn; },
+      z);
+  data_array_of<double>(
+      out, "rest_length", 1, ns, [&](std::size_t s) { return L.rest_length(L.kind[s]) / unit; }, z);
   data_array(out, "delta", 1, L.delta, z);
-  data_array(out, "spring_tension", 1,
-             std::vector<double>(spring_tension.data(), spring_tension.data() + ns), z);
+  data_array_of<double>(
+      out, "spring_tension", 1, ns, [&](std::size_t s) { return spring_tension[Eigen::Index(s)]; },
+      z);
   out += "      </CellData>\n";
   out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
 }
