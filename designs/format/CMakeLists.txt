@@ -13,4 +13,4 @@ add_library(condor::designs_format ALIAS condor_designs_format)
 target_include_directories(condor_designs_format PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(condor_designs_format
   PUBLIC condor::core condor::geometry
-  PRIVATE tomlplusplus::tomlplusplus TBB::tbb condor::warnings condor::opt)
+  PRIVATE tomlplusplus::tomlplusplus condor::warnings condor::opt)

@@ -1,7 +1,5 @@
 #include "designs/format/design_region.h"
 
-#include <tbb/parallel_invoke.h>
-
 #include <cmath>
 #include <system_error>
 
@@ -57,11 +55,7 @@ std::vector<std::string> MoldNotes::log_lines(const Design& design) const {
   return lines;
 }
 
-namespace {
-
-// design_mold_spec, with the mold-body check of a cavity mesh left to the caller when
-// `check_mold_body` is false.
-MoldSpec mold_spec_of(const Design& design, double l0, MoldNotes* notes, bool check_mold_body) {
+MoldSpec design_mold_spec(const Design& design, double l0, MoldNotes* notes) {
   MoldSpec spec;
   spec.voxel = design.voxel_um > 0.0 ? design.voxel_um : l0 / 4.0;
   if (design.parametric) {
@@ -76,7 +70,7 @@ MoldSpec mold_spec_of(const Design& design, double l0, MoldNotes* notes, bool ch
   } else if (design.mold.empty()) {
     spec.cavity = load_mesh_bodies(design.cavity, design.um_per_unit);
     spec.cavity_label = design.cavity.filename().string();
-    if (notes && check_mold_body) {
+    if (notes) {
       const std::string w = mold_body_warning(spec.cavity, spec.cavity_label);
       if (!w.empty()) notes->warnings.push_back(w);
     }
@@ -113,26 +107,8 @@ MoldSpec mold_spec_of(const Design& design, double l0, MoldNotes* notes, bool ch
   return spec;
 }
 
-}  // namespace
-
-MoldSpec design_mold_spec(const Design& design, double l0, MoldNotes* notes) {
-  return mold_spec_of(design, l0, notes, true);
-}
-
 std::unique_ptr<MoldRegion> make_design_region(const Design& design, double l0, MoldNotes* notes) {
-  // The mold-body check of a cavity mesh (a flood of a million voxels) runs beside the region's
-  // own voxelization: both only read the meshes, and the check gives a warning only.
-  const MoldSpec spec = mold_spec_of(design, l0, notes, false);
-  const bool check = notes != nullptr && !design.parametric && design.mold.empty();
-  std::string warning;
-  std::unique_ptr<MoldRegion> region;
-  tbb::parallel_invoke(
-      [&] {
-        if (check) warning = mold_body_warning(spec.cavity, spec.cavity_label);
-      },
-      [&] { region = make_mold_region(spec); });
-  if (!warning.empty()) notes->warnings.push_back(warning);
-  return region;
+  return make_mold_region(design_mold_spec(design, l0, notes));
 }
 
 void write_derived_mold(const DerivedMold& derived, const Design& design,
