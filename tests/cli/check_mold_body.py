@@ -43,10 +43,7 @@ def stl_volume_mm3(path):
 
 
 def write(work, name, geometry, l0):
-    path = os.path.join(work, name + ".toml")
-    with open(path, "w") as f:
-        f.write(DESIGN.format(geometry=geometry, l0=l0))
-    return path
+    return co.write_design(work, name, DESIGN, geometry=geometry, l0=l0)
 
 
 run = co.run_captured

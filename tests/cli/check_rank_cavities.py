@@ -73,10 +73,7 @@ def write_stl(path, bodies):
 
 
 def write(work, name, choice, l0):
-    path = os.path.join(work, name + ".toml")
-    with open(path, "w") as f:
-        f.write(DESIGN.format(choice=choice, l0=l0))
-    return path
+    return co.write_design(work, name, DESIGN, choice=choice, l0=l0)
 
 
 run = co.run_captured

@@ -221,6 +221,14 @@ def stl_bounds(path):
     return v.min(axis=0), v.max(axis=0)
 
 
+def write_design(folder, name, template, **fields):
+    """The design text `template` with `fields` filled in, written to folder/name.toml; its path."""
+    path = os.path.join(folder, name + ".toml")
+    with open(path, "w") as f:
+        f.write(template.format(**fields))
+    return path
+
+
 def run_captured(args, timeout=600):
     """Run a command, its output captured as text."""
     return subprocess.run(args, capture_output=True, text=True, timeout=timeout)
